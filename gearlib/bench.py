@@ -28,14 +28,14 @@ from scipy.integrate import solve_ivp
 from gearlib.dynamics import _kernels
 from gearlib.physics.mesh_stiffness import stiffness_table_from_config
 from gearlib.dynamics.model import DOF_NAMES, N_DOF, build_model
-from gearlib.parameters import System, load_config, variant_config
+from gearlib.core.parameters import System, load_config, variant_config
 from gearlib.dynamics.simulate import integrate, simulate, step_for_output
 
 _RTOLS = (1e-6, 3e-7, 1e-7, 3e-8, 1e-8, 3e-9, 1e-9, 3e-10, 1e-10)
 _STATE_CHANNELS = tuple(f"disp_{d}" for d in DOF_NAMES) + tuple(f"vel_{d}" for d in DOF_NAMES)
 _COMPILE_SCRIPT = """
 import time, numpy as np
-from gearlib.parameters import System, load_config
+from gearlib.core.parameters import System, load_config
 from gearlib.dynamics.model import build_model
 from gearlib.dynamics.simulate import integrate
 model = build_model(System.from_config(load_config()), np.full(36, 2.747e8), 40.0, 1000.0)
@@ -197,7 +197,7 @@ job = json.load(open(sys.argv[1]))
 config, stage = job["config"], job["stage"]
 import numpy as np
 import pandas as pd
-import gearlib.data.dataset, gearlib.data.io
+import gearlib.data.dataset, gearlib.core.io
 if stage != "features":
     import scipy.signal  # the anti-alias filter's, imported at the first run
     import gearlib.dynamics.simulate, gearlib.dynamics.variation
@@ -206,7 +206,7 @@ if stage != "simulate":
 mark("imports")
 if stage != "features":
     from gearlib.dynamics.model import build_model
-    from gearlib.parameters import System
+    from gearlib.core.parameters import System
     from gearlib.dynamics.simulate import integrate
     model = build_model(System.from_config(config), np.full(36, 2.747e8), 40.0, 1000.0)
     integrate(model, model.static_state(), 1e-7, 10, 0, 2, ("acc_y1",), average=True)
@@ -214,7 +214,7 @@ mark("kernel_load")  # numba loads the RK4 kernel from its cache (none in a feat
 q = job["crack_depth_mm"]
 if stage == "features":
     for path in job["signals"]:
-        gearlib.data.io.read_metadata(path), pd.read_parquet(path)
+        gearlib.core.io.read_metadata(path), pd.read_parquet(path)
 else:
     table = pd.read_parquet(job["stiffness"])
 mark("read")
@@ -224,10 +224,10 @@ if stage == "runs":
                                         job["windows"], job["threads"]):
         pass
 elif stage == "simulate":
-    from gearlib.dynamics.simulate import channel_unit
+    from gearlib.core.channels import channel_unit
     for run, path in zip(job["runs"], job["signals"]):
         signals, metadata = gearlib.dynamics.variation.simulate_specimen(config, table, *run)
-        gearlib.data.io.write_parquet(signals, path, metadata=metadata,
+        gearlib.core.io.write_parquet(signals, path, metadata=metadata,
                                  units={c: channel_unit(c) for c in signals.columns})
 else:
     for paths in zip(job["signals"], job["features"], job["windows"]):
@@ -309,7 +309,7 @@ def run_pipeline_benchmark(config_path=None, threads: int = 2) -> dict:
         and ``runs_per_wall_s`` over its jobs. CPU times are robust to a shared machine; wall
         times are not (``load_average`` gives the machine's 1-minute load when it ended).
     """
-    from gearlib.data.io import write_parquet
+    from gearlib.core.io import write_parquet
     from gearlib.physics.mesh_stiffness import stiffness_table_from_config
 
     config = _first_variant(load_config(config_path))

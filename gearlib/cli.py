@@ -13,7 +13,7 @@ import os
 import sys
 
 from gearlib import __version__
-from gearlib.parameters import ParameterError
+from gearlib.core.parameters import ParameterError
 
 # Flags that give a library parameter in the user's unit: parameter -> (flag, its unit, that unit
 # in the parameter's SI unit, e.g. 1 mm = 1e-3 m). The library's range error on the parameter

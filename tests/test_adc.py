@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from gearlib.signals.adc import lsb, quantise
-from gearlib.parameters import ParameterError
+from gearlib.core.parameters import ParameterError
 
 
 def test_quantisation_error_is_uniform_with_rms_lsb_over_sqrt_12():

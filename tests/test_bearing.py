@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from gearlib.physics.bearing import ball_bearing_radial_stiffness_N_per_m, ball_load_sum, hertz_point_contact_approach_m
-from gearlib.parameters import ParameterError
+from gearlib.core.parameters import ParameterError
 
 E, NU = 2.06e11, 0.3
 E_STAR = E / (2 * (1 - NU**2))

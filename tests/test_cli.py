@@ -12,7 +12,7 @@ import sys
 import pytest
 
 from gearlib.cli import main
-from gearlib.parameters import load_config
+from gearlib.core.parameters import load_config
 
 CONFIG = load_config()
 _Z1 = CONFIG["gear_pair"]["teeth_pinion"]

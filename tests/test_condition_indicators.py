@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from gearlib.signals import condition_indicators as ci
-from gearlib.parameters import ParameterError
+from gearlib.core.parameters import ParameterError
 
 Z1 = 36
 NS = 1024

@@ -7,7 +7,7 @@ import pytest
 
 from gearlib.physics.crack import max_crack_depth_m, pitch_crack, section_properties
 from gearlib.physics.geometry import tooth_profile
-from gearlib.parameters import GearPair, ParameterError
+from gearlib.core.parameters import GearPair, ParameterError
 
 PINION = tooth_profile(36, GearPair.default())
 A45 = math.radians(45.0)

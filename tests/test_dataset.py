@@ -24,10 +24,12 @@ import yaml
 
 from gearlib.data import dataset
 from gearlib.signals.features import FEATURE_NAMES, compute_features
-from gearlib.data.io import read_metadata, read_units, write_parquet
+from gearlib.core.io import read_metadata, read_units, write_parquet
 from gearlib.physics.gear_errors import draw_ideal, draw_iso1328
-from gearlib.parameters import GearPair, ParameterError, load_config, variant_config
-from gearlib.dynamics.simulate import channel_unit
+from gearlib.core.parameters import GearPair, ParameterError, load_config, variant_config
+from gearlib.core.channels import channel_description, channel_unit
+from gearlib.core.io import sha256
+from gearlib.core.seeds import noise_rng
 
 FS = 20000.0
 
@@ -97,7 +99,7 @@ def test_noise_std_refuses_constant_signal():
 
 def test_noise_streams_are_deterministic_and_distinct():
     run = {"crack_depth_mm": 0.3, "input_torque_Nm": 40.0, "speed_rpm": 1000.0, "specimen": 1}
-    draw = lambda r, ch, snr, seed=7: dataset.noise_rng(seed, r, ch, snr).normal(size=8)  # noqa: E731
+    draw = lambda r, ch, snr, seed=7: noise_rng(seed, r, ch, snr).normal(size=8)  # noqa: E731
     np.testing.assert_array_equal(draw(run, "acc_y2", 20.0), draw(run, "acc_y2", 20.0))
     others = [draw(run, "acc_y3", 20.0), draw(run, "acc_y2", 10.0), draw({**run, "specimen": 2}, "acc_y2", 20.0),
               draw({**run, "crack_depth_mm": 0.5}, "acc_y2", 20.0), draw(run, "acc_y2", 20.0, seed=8)]
@@ -172,7 +174,7 @@ def _benchmark_of(features_path, folder):
         "detector": "fm4", "family": "threshold", "channel_set": "dte", "baseline": "global",
         "protocol": "healthy_only", "snr_db": 30.0, "crack_depth_mm": depths, "fold": np.arange(40) % 2,
         "score": alarm + np.linspace(0, 0.1, 40), "alarm_fa_0.01": alarm, "alarm_fa_0.05": alarm})
-    provenance = {"dataset_sha256": dataset.sha256(features_path)}
+    provenance = {"dataset_sha256": sha256(features_path)}
     metrics = write_parquet(detection.detection_metrics(detections, [0.01, 0.05]),
                             folder / "detection_metrics.parquet", provenance)
     pods = write_parquet(detection.pod_table(detections, [0.01, 0.05]), folder / "pod.parquet", provenance)
@@ -251,7 +253,7 @@ def test_datapackage_valid_with_hashes(built):
     assert report.valid, report.flatten(["rowNumber", "fieldName", "type", "note"])
     for resource in descriptor["resources"]:
         path = paths["datapackage"].parent / resource["path"]
-        assert resource["hash"] == f"sha256:{dataset.sha256(path)}"
+        assert resource["hash"] == f"sha256:{sha256(path)}"
     assert {r["name"] for r in descriptor["resources"]} == {"features", "windows", "runs", "card", "croissant"}
     fields = {f["name"]: f for f in descriptor["resources"][0]["schema"]["fields"]}
     assert fields["speed_rpm"]["unit"] == "rpm" and fields["kurtosis"]["type"] == "number"
@@ -305,7 +307,7 @@ def test_build_dataset_is_byte_deterministic(tmp_path, config):
         d = tmp_path / name
         d.mkdir()
         paths = _build(d, config, runs)
-        digests.append({k: dataset.sha256(p) for k, p in paths.items()})
+        digests.append({k: sha256(p) for k, p in paths.items()})
     assert digests[0] == digests[1]
 
 
@@ -317,7 +319,7 @@ def test_croissant_validates_and_reads_the_records(built):
     assert not ds.metadata.issues.errors
     meta = json.loads(paths["croissant"].read_text())
     for file in meta["distribution"]:
-        assert file["sha256"] == dataset.sha256(paths["datapackage"].parent / file["contentUrl"])
+        assert file["sha256"] == sha256(paths["datapackage"].parent / file["contentUrl"])
     for name in ("features", "windows", "runs"):
         df = pd.read_parquet(paths[name])
         records = list(ds.records(name))
@@ -418,8 +420,8 @@ def test_baseline_record_and_features_relative_to_it(config):
     assert features.loc[clean, "residual_bl_energy"].min() > 4 * 2.0
     # its own noise: not the q = 0 run's draw with the same keys
     base_run = {**_run(0.0), "baseline": True}
-    assert not np.allclose(dataset.noise_rng(1, base_run, "dte", 30.0).normal(size=8),
-                           dataset.noise_rng(1, _run(0.0), "dte", 30.0).normal(size=8))
+    assert not np.allclose(noise_rng(1, base_run, "dte", 30.0).normal(size=8),
+                           noise_rng(1, _run(0.0), "dte", 30.0).normal(size=8))
 
 
 def test_baseline_of_another_specimen_or_point_is_refused(config):
@@ -450,7 +452,7 @@ def test_sensor_path_tables_tacho_windows_housing_channel_and_quantised_samples(
     signals, meta = simulate_specimen(sensed, table, 1.1, 60.0, speed, 0, duration)
     assert list(signals.columns[-2:]) == ["acc_housing", "tacho"]
     assert (channel_unit("acc_housing"), channel_unit("tacho")) == ("m/s^2", "V")
-    assert "housing" in dataset.channel_description("acc_housing") and "tacho" in dataset.channel_description("tacho")
+    assert "housing" in channel_description("acc_housing") and "tacho" in channel_description("tacho")
     features, windows = dataset.run_tables(signals, meta["run"], sensed)
     assert "tacho" not in set(features["channel"]) and "acc_housing" in set(features["channel"])
     assert np.isfinite(features[list(FEATURE_NAMES)].to_numpy()).all()

@@ -8,7 +8,7 @@ from scipy import stats
 
 from gearlib.ml import detection
 from gearlib.ml import benchmark as ml
-from gearlib.parameters import ParameterError
+from gearlib.core.parameters import ParameterError
 from gearlib.ml.protocols import outer_splits
 from test_ml import FEATURES, synthetic
 

@@ -8,7 +8,7 @@ import pandas as pd
 import pytest
 
 from gearlib import cli
-from gearlib.data.io import write_parquet
+from gearlib.core.io import write_parquet
 from gearlib.signals import condition_indicators as ci
 from gearlib.signals import indices
 from gearlib.signals.features import (
@@ -22,7 +22,7 @@ from gearlib.signals.features import (
     compute_features,
     features_report,
 )
-from gearlib.parameters import ParameterError
+from gearlib.core.parameters import ParameterError
 
 FS, SPEED, Z1, Z2 = 20_000.0, 1000.0, 36, 90
 F_S = SPEED / 60.0

@@ -17,7 +17,7 @@ from scipy.integrate import quad
 
 from gearlib.physics import fem
 from gearlib.physics.geometry import mesh_geometry
-from gearlib.parameters import GearPair, ParameterError, load_config
+from gearlib.core.parameters import GearPair, ParameterError, load_config
 
 E, NU, B = 2.0e11, 0.3, 0.01
 
@@ -228,7 +228,7 @@ def test_pem_against_fem_for_the_deepest_crack(gears, two_depths):
 
 
 def test_fem_stiffness_table_records_its_method_and_refuses_a_bad_crack(tmp_path):
-    from gearlib.data.io import read_metadata
+    from gearlib.core.io import read_metadata
     from gearlib.physics.mesh_stiffness import write_stiffness_table
 
     coarse = tmp_path / "coarse.yaml"

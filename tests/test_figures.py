@@ -175,14 +175,6 @@ def _axis_labels(fig: Figure) -> list[str]:
            [a.get_ylabel() for a in fig.axes if a.get_visible()]
 
 
-@pytest.mark.parametrize("channel, label", [("acc_y2", "pinion acceleration acc_y2 [m/s^2]"),
-                                            ("vel_theta5", "gear velocity vel_theta5 [rad/s]"),
-                                            ("dte", "transmission error u [m]"),
-                                            ("mesh_force", "mesh force F_m [N]")])
-def test_channel_label(channel, label):
-    assert figures.channel_label(channel) == label
-
-
 def test_stiffness_figure_has_three_curves_per_panel_and_units():
     tables = {q: synthetic_stiffness(q) for q in DEPTHS}
     pairs = {q: synthetic_single_pair(q) for q in DEPTHS}

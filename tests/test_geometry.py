@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from gearlib.physics.geometry import involute, mesh_geometry, tooth_profile, undercut_limit_teeth
-from gearlib.parameters import GearPair, ParameterError
+from gearlib.core.parameters import GearPair, ParameterError
 
 GEARS = GearPair.default()
 

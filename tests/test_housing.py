@@ -5,7 +5,7 @@ import pytest
 
 from gearlib.signals import housing
 from gearlib.physics.mesh_stiffness import stiffness_table_from_config
-from gearlib.parameters import ParameterError, System, load_config, variant_config
+from gearlib.core.parameters import ParameterError, System, load_config, variant_config
 from gearlib.signals.sensor import HousingPath, Resonance, sensor_config
 from gearlib.dynamics.simulate import OVERSAMPLE, simulate
 

@@ -7,7 +7,7 @@ import pytest
 import scipy.special
 
 from gearlib.signals import indices
-from gearlib.parameters import ParameterError
+from gearlib.core.parameters import ParameterError
 
 RATIOS = ("peak_factor", "margin_factor", "waveform_factor", "impulse_factor")
 

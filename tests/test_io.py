@@ -4,7 +4,7 @@ import pandas as pd
 import pytest
 
 from gearlib import __version__
-from gearlib.data.io import atomic_path, read_metadata, read_units, write_parquet
+from gearlib.core.io import atomic_path, read_metadata, read_units, write_parquet
 
 
 def test_metadata_and_units_round_trip(tmp_path):

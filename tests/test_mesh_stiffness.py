@@ -12,8 +12,8 @@ from scipy.integrate import quad
 
 from gearlib.physics import mesh_stiffness as ms
 from gearlib.physics.geometry import mesh_geometry
-from gearlib.data.io import read_metadata, read_units
-from gearlib.parameters import GearPair, ParameterError, load_config
+from gearlib.core.io import read_metadata, read_units
+from gearlib.core.parameters import GearPair, ParameterError, load_config
 
 GEARS = GearPair.from_config(load_config())
 MODEL = ms.StiffnessModel.from_config(load_config())

@@ -10,7 +10,7 @@ import pytest
 import yaml
 
 from gearlib.ml import benchmark as ml
-from gearlib.parameters import ParameterError
+from gearlib.core.parameters import ParameterError
 from gearlib.ml.protocols import outer_splits
 
 FEATURES = ("kurtosis", "peak_factor", "rms", "fm4", "na4", "residual_variance")
@@ -235,7 +235,7 @@ def test_bad_config():
 
 
 def test_default_config_is_valid():
-    from gearlib.parameters import load_config
+    from gearlib.core.parameters import load_config
 
     cfg = ml.BenchmarkConfig.from_dict(load_config()["benchmark"])
     protocols = {p for e in cfg.experiments for p in e.protocols}
@@ -421,12 +421,3 @@ def test_spectrum_model_needs_windows(tmp_path):
     assert not (tmp_path / "out").exists()
 
 
-def test_progress_lines_count_down_in_order():
-    import io
-
-    log = io.StringIO()
-    out = list(ml.progress(iter([10, 20, 30]), ["a", "b", "c"], log, "classifiers"))
-    assert out == [10, 20, 30]
-    lines = log.getvalue().splitlines()
-    assert [line.split(" (")[0] for line in lines] == ["classifiers [1/3] a; 2 remain", "classifiers [2/3] b; 1 remain",
-                                                       "classifiers [3/3] c; 0 remain"]

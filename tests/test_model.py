@@ -7,7 +7,7 @@ import pytest
 
 from gearlib.dynamics import _kernels
 from gearlib.dynamics.model import DOF_NAMES, N_DOF, base_radii_m, build_model, to_dimensionless
-from gearlib.parameters import ParameterError, System, load_config
+from gearlib.core.parameters import ParameterError, System, load_config
 from gearlib.dynamics.simulate import integrate
 
 SYSTEM = System.from_config(load_config())

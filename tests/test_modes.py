@@ -9,7 +9,7 @@ import pytest
 from gearlib.cli import main
 from gearlib.dynamics.model import DOF_NAMES, base_radii_m, build_model
 from gearlib.dynamics.modes import modes_report, natural_modes
-from gearlib.parameters import System, load_config
+from gearlib.core.parameters import System, load_config
 
 SYSTEM = System.from_config(load_config())
 

@@ -5,7 +5,7 @@ from dataclasses import replace
 
 import pytest
 
-from gearlib.parameters import (
+from gearlib.core.parameters import (
     GearPair,
     ParameterError,
     System,

@@ -7,7 +7,7 @@ from scipy import stats
 from sklearn.linear_model import LogisticRegression
 
 from gearlib.ml import pod
-from gearlib.parameters import ParameterError
+from gearlib.core.parameters import ParameterError
 
 DEPTHS_MM = np.array([0.3, 0.5, 0.7, 0.9, 1.1])
 B0, B1 = 3.0, 6.0                                   # logit POD = B0 + B1 ln(a / 1 mm)

@@ -6,7 +6,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from gearlib.parameters import ParameterError
+from gearlib.core.parameters import ParameterError
 from gearlib.ml.protocols import HELD_OUT_COLUMN, PROTOCOLS, inner_cv, outer_splits
 
 

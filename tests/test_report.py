@@ -13,7 +13,7 @@ import pandas as pd
 import pytest
 
 from gearlib.report import pages as report
-from gearlib.parameters import load_config
+from gearlib.core.parameters import load_config
 from test_figures import (DEPTHS, SPEED_RPM, synthetic_confusion, synthetic_detection, synthetic_features,
                           synthetic_scores, synthetic_signal, synthetic_single_pair,
                           synthetic_spectrum, synthetic_stiffness, synthetic_table3)
@@ -195,7 +195,7 @@ def test_cracked_pair_stiffness_matches_the_single_pair_model():
     from gearlib.physics.crack import pitch_crack
     from gearlib.physics.geometry import mesh_geometry
     from gearlib.physics.mesh_stiffness import StiffnessModel, mesh_stiffness_revolution, single_pair_stiffness
-    from gearlib.parameters import GearPair
+    from gearlib.core.parameters import GearPair
 
     config = load_config()
     gears, model = GearPair.from_config(config), StiffnessModel.from_config(config)
@@ -226,7 +226,7 @@ def test_g_reading_comparison_differs_only_on_the_cracked_tooth():
 
 
 def _write_tiny_inputs(tmp_path):
-    from gearlib.data.io import write_parquet
+    from gearlib.core.io import write_parquet
 
     paths = {"stiffness": [], "signals": []}
     for q in DEPTHS:

@@ -2,7 +2,7 @@
 
 import pytest
 
-from gearlib.parameters import ParameterError, load_config, variant_config
+from gearlib.core.parameters import ParameterError, load_config, variant_config
 from gearlib.signals.sensor import Adc, Resonance, SensorPath, sensor_config
 
 

@@ -4,7 +4,7 @@ import math
 
 import pytest
 
-from gearlib.parameters import ParameterError
+from gearlib.core.parameters import ParameterError
 from gearlib.physics.shaft import bending_stiffness_N_per_m, shear_coefficient, torsional_stiffness_N_m_per_rad
 
 E, NU = 2.06e11, 0.3

@@ -14,11 +14,11 @@ from scipy.signal import find_peaks, periodogram
 
 from gearlib.dynamics import _kernels
 from gearlib.cli import main
-from gearlib.data.io import read_metadata, read_units
+from gearlib.core.io import read_metadata, read_units
 from gearlib.physics.mesh_stiffness import stiffness_table_from_config
 from gearlib.dynamics.model import DOF_NAMES, N_DOF, base_radii_m, build_model
 from gearlib.dynamics.modes import natural_modes
-from gearlib.parameters import ParameterError, System, load_config
+from gearlib.core.parameters import ParameterError, System, load_config
 from gearlib.dynamics.simulate import (
     DEFAULT_CHANNELS,
     SimulationDiverged,
@@ -221,7 +221,7 @@ def test_crack_impacts_once_per_revolution_while_the_cracked_tooth_meshes():
 def test_jitted_and_pure_python_runs_agree(tmp_path):
     script = (
         "import sys, numpy as np\n"
-        "from gearlib.parameters import System, load_config\n"
+        "from gearlib.core.parameters import System, load_config\n"
         "from gearlib.dynamics.model import build_model\n"
         "from gearlib.dynamics.simulate import integrate\n"
         "k = np.load(sys.argv[1])\n"

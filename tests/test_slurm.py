@@ -20,7 +20,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from gearlib.data.dataset import sha256
+from gearlib.core.io import sha256
 from gearlib.slurm import SINFO, ClusterError, Partition, Request, check, parse_sinfo, time_limit_minutes
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from gearlib.signals import spectrum
-from gearlib.parameters import ParameterError
+from gearlib.core.parameters import ParameterError
 
 FS = 20_000.0
 SPEED = 1000.0  # rpm: f_s = 16.667 Hz, f_m = 600 Hz for 36 teeth

@@ -5,7 +5,7 @@ import pytest
 
 from gearlib.signals import condition_indicators as ci
 from gearlib.signals import tachometer as tc
-from gearlib.parameters import ParameterError
+from gearlib.core.parameters import ParameterError
 
 FS = 20_000.0
 NS = ci.SAMPLES_PER_REVOLUTION

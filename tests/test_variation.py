@@ -9,7 +9,7 @@ import pytest
 
 from gearlib.dynamics import variation
 from gearlib.physics.mesh_stiffness import stiffness_table_from_config
-from gearlib.parameters import ParameterError, System, load_config, variant_config
+from gearlib.core.parameters import ParameterError, System, load_config, variant_config
 
 AMPLITUDES = dict(stiffness_scatter_rel=0.05, damping_scatter_rel=0.1, torque_scatter_rel=0.02)
 
@@ -26,17 +26,6 @@ def _draw(specimen=0, q=0.3, seed=1, **kw):
     """A specimen and one run's torque factor at (q, 40 N·m, 1000 rpm)."""
     config = _config(seed, **kw)
     return variation.specimen_of(config, specimen), variation.torque_factor(config, q, 40.0, 1000.0, specimen)
-
-
-def test_grid_key_uses_values_not_positions():
-    assert variation.grid_key(0.3, 40.0, 1000.0) == (300, 40000, 1000000)
-    # 0.1 + 0.2 is not 0.3 in floating point, but it is the same grid point
-    assert variation.grid_key(0.1 + 0.2, 40.0, 1000.0) == variation.grid_key(0.3, 40.0, 1000.0)
-
-
-def test_run_seed_refuses_negative_keys():
-    with pytest.raises(ParameterError, match="non-negative"):
-        variation.run_seed(1, variation.TORQUE_STREAM, 0.3, 40.0, 1000.0, -1)
 
 
 def test_draws_are_reproducible_and_differ_between_specimens():

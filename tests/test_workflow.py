@@ -24,9 +24,9 @@ import pyarrow.parquet as pq
 import pytest
 import yaml
 
-from gearlib.data.dataset import sha256
+from gearlib.core.io import sha256
 from gearlib.signals.features import FEATURE_NAMES
-from gearlib.data.io import read_units
+from gearlib.core.io import read_units
 
 ROOT = Path(__file__).resolve().parents[1]
 TARGET = "data/dataset/datapackage.json"
@@ -52,7 +52,7 @@ def snakemake(cwd: Path, *args: str, check: bool = True) -> subprocess.Completed
 def test_config():
     with open(ROOT / "config" / "test.yaml") as fh:
         override = yaml.safe_load(fh)
-    from gearlib.parameters import _merge, load_config
+    from gearlib.core.parameters import _merge, load_config
 
     return _merge(load_config(), override)
 
@@ -76,7 +76,7 @@ def test_dataset_is_complete_and_finite(run, test_config):
     n_runs = (len(test_config["variants"]) * len(grid["crack_depth_mm"]) * len(grid["input_torque_Nm"])
               * len(grid["speed_rpm"]) * test_config["specimens"]["count"])
     features = pd.read_parquet(run / "data/dataset/features.parquet")
-    from gearlib.parameters import variant_config
+    from gearlib.core.parameters import variant_config
     from gearlib.signals.sensor import sensor_config
 
     # 8 channels, and acc_housing where the variant's sensor path has the housing
@@ -100,7 +100,7 @@ def test_dataset_is_complete_and_finite(run, test_config):
     assert runs.groupby("specimen")["applied_input_torque_Nm"].nunique().gt(1).all()  # per run
     # each variant's errors model, drawn once per specimen: the same sizes at every grid point (the
     # static transmission error itself is weighted by each crack depth's stiffness)
-    from gearlib.parameters import variant_config
+    from gearlib.core.parameters import variant_config
 
     for variant, rows in runs.groupby("variant"):
         assert set(rows["errors_model"]) == {variant_config(test_config, variant)["errors"]["model"]}
@@ -265,7 +265,7 @@ def test_variant_schema_checks_the_variant_sections(test_config):
     from snakemake.utils import validate
     from snakemake_interface_common.exceptions import WorkflowError
 
-    from gearlib.parameters import variant_config
+    from gearlib.core.parameters import variant_config
 
     for name in test_config["variants"]:
         validate(variant_config(test_config, name), str(VARIANT_SCHEMA))

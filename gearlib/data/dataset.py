@@ -19,13 +19,9 @@ drowned in noise far larger than its fluctuation.
 
 from __future__ import annotations
 
-import hashlib
 import json
 import math
-import platform
-import zlib
 from dataclasses import dataclass
-from importlib import metadata as importlib_metadata
 from pathlib import Path
 from typing import Any, Iterable, Sequence
 
@@ -36,9 +32,10 @@ import pyarrow.parquet as pq
 import yaml
 
 from gearlib import __version__
-from gearlib.data.io import atomic_path, read_metadata, read_units, write_parquet
-from gearlib.parameters import ParameterError, check_range
-from gearlib.dynamics.variation import BASELINE_KEY, NOISE_STREAM, run_seed
+from gearlib.core.io import atomic_path, package_versions, read_metadata, read_units, sha256, write_parquet
+from gearlib.core.parameters import ParameterError, check_range
+from gearlib.core.channels import channel_description, channel_unit
+from gearlib.core.seeds import noise_rng
 
 #: Key columns shared by the features and the windows tables, with their units.
 KEY_UNITS: dict[str, str] = {
@@ -68,10 +65,6 @@ KEY_DESCRIPTIONS: dict[str, str] = {
     "label": "class index: crack depths of the grid in ascending order, 0 = healthy",
     "label_name": "class name: healthy or crack_<q>mm",
 }
-
-PACKAGES = ("numpy", "scipy", "numba", "pandas", "pyarrow", "pyyaml", "snakemake", "scikit-learn")
-"""Packages whose versions the dataset card records."""
-
 
 # ---- windows -----------------------------------------------------------------------------------
 
@@ -207,16 +200,6 @@ def noise_std(x: np.ndarray, snr_db: float) -> float:
     if not variance > 0.0:
         raise ParameterError("cannot add noise at a finite SNR to a constant signal (variance 0)")
     return math.sqrt(variance / 10.0 ** (snr / 10.0))
-
-
-def noise_rng(seed: int, run: dict[str, Any], channel: str, snr_db: float) -> np.random.Generator:
-    """The random generator of one run's, channel's and noise level's sensor noise (a baseline
-    record's own, :data:`gearlib.dynamics.variation.BASELINE_KEY`)."""
-    return np.random.default_rng(run_seed(
-        seed, NOISE_STREAM, run["crack_depth_mm"], run["input_torque_Nm"], run["speed_rpm"],
-        run["specimen"], zlib.crc32(channel.encode()), zlib.crc32(repr(float(snr_db)).encode()),
-        *((BASELINE_KEY,) if run.get("baseline") else ()),
-    ))
 
 
 def run_id(variant: str, crack_depth_mm: float, input_torque_Nm: float, speed_rpm: float, specimen: int) -> str:
@@ -494,52 +477,6 @@ WINDOW_DESCRIPTIONS: dict[str, str] = {
 
 
 # ---- the dataset -------------------------------------------------------------------------------
-
-def sha256(path: str | Path) -> str:
-    """Hex sha256 of a file."""
-    digest = hashlib.sha256()
-    with open(path, "rb") as fh:
-        for block in iter(lambda: fh.read(1 << 20), b""):
-            digest.update(block)
-    return digest.hexdigest()
-
-
-def package_versions() -> dict[str, str]:
-    """Python and the versions of the packages the dataset was made with."""
-    versions = {"python": platform.python_version(), "gearlib": __version__}
-    for name in PACKAGES:
-        try:
-            versions[name] = importlib_metadata.version(name)
-        except importlib_metadata.PackageNotFoundError:
-            versions[name] = "not installed"
-    return versions
-
-
-_DISKS = {
-    1: "pinion-shaft bearing station 1", 2: "pinion (disk 2)", 3: "pinion-shaft bearing station 3",
-    4: "gear-shaft bearing station 4", 5: "gear (disk 5)", 6: "gear-shaft bearing station 6",
-}
-_KINDS = {"disp": "displacement", "vel": "velocity", "acc": "acceleration"}
-
-
-def channel_description(channel: str) -> str:
-    """Plain-words meaning of a channel name (``acc_y1``, ``dte``, ``mesh_force``...)."""
-    if channel == "dte":
-        return "dynamic transmission error along the line of action"
-    if channel == "mesh_force":
-        return "dynamic mesh force along the line of action"
-    if channel == "acc_housing":
-        return ("housing acceleration along the line of action: the bearing forces through the housing's "
-                "resonances (sensor.housing)")
-    if channel == "tacho":
-        return "once-per-revolution tachometer pulse of the pinion shaft (station 1; sensor.tachometer)"
-    kind, _, dof = channel.partition("_")
-    if kind in _KINDS and dof[:1] == "y" and dof[1:].isdigit() and int(dof[1:]) in _DISKS:
-        return f"transverse {_KINDS[kind]} (along the line of action) of the {_DISKS[int(dof[1:])]}"
-    if kind in _KINDS and dof.startswith("theta") and dof[5:].isdigit() and int(dof[5:]) in _DISKS:
-        return f"angular {_KINDS[kind]} of the {_DISKS[int(dof[5:])]}"
-    return channel
-
 
 def _read_runs(feature_paths: Sequence[str | Path]) -> tuple[pd.DataFrame, dict[str, str]]:
     """One row per run from the features files' metadata, and the channels' units."""
@@ -1337,7 +1274,7 @@ def _simulated(simulation_config: dict[str, Any], stiffness_table: pd.DataFrame,
                runs: Sequence[tuple[float, float, int]], signal_paths: Sequence[str | Path], threads: int,
                baseline: bool = False):
     """Simulate ``runs`` (T_p, speed, specimen) and write each signals file: yields ``(run id, path)``."""
-    from gearlib.dynamics.simulate import SimulationDiverged, channel_unit
+    from gearlib.dynamics.simulate import SimulationDiverged
     from gearlib.dynamics.variation import simulate_runs
     from gearlib.signals.sensor import sensor_config
 
@@ -1416,7 +1353,7 @@ def write_baselines(simulation_config: dict[str, Any], features_config: dict[str
 
     A baseline is a healthy run (``stiffness_table`` must be the healthy one) of its own, as a
     monitoring system records a gearbox before it watches it: the specimen's errors and scatter,
-    but its own torque draw and sensor noise (:data:`gearlib.dynamics.variation.BASELINE_KEY`). It is never
+    but its own torque draw and sensor noise (:data:`gearlib.core.seeds.BASELINE_KEY`). It is never
     a row of the published tables. Arguments as :func:`write_runs` (``record_paths`` in place of
     the features and windows files); yields each record's :func:`baseline_id` and rows.
     """

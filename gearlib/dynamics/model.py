@@ -41,7 +41,7 @@ import numpy as np
 import scipy.linalg
 
 from gearlib.physics.geometry import tooth_profile
-from gearlib.parameters import GearPair, ParameterError, System, check_integer, load_torque_Nm
+from gearlib.core.parameters import GearPair, ParameterError, System, check_integer, load_torque_Nm
 
 N_DOF = 12
 DOF_NAMES = tuple(f"y{i}" for i in range(1, 7)) + tuple(f"theta{i}" for i in range(1, 7))

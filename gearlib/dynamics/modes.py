@@ -15,7 +15,7 @@ import numpy as np
 import scipy.linalg
 
 from gearlib.dynamics.model import DOF_NAMES, build_model
-from gearlib.parameters import System, load_config
+from gearlib.core.parameters import System, load_config
 
 # eigenvalues below this fraction of the largest are the rigid-body mode's round-off
 _RIGID_TOL = 1e-10

@@ -52,19 +52,13 @@ import pandas as pd
 
 from gearlib.dynamics import _kernels
 from gearlib.dynamics.model import DOF_NAMES, GROUNDS, Model, build_model
-from gearlib.parameters import ParameterError, System, check_range, load_config, load_torque_Nm
+from gearlib.core.channels import DEFAULT_CHANNELS, channel_unit
+from gearlib.core.parameters import ParameterError, System, check_range, load_config, load_torque_Nm
 from gearlib.signals.sensor import SensorPath, sensor_config
 from gearlib.signals.tachometer import TACHO_DOF, shaft_angle_rad, tacho_voltage
 
-DEFAULT_CHANNELS = ("acc_y1", "acc_y3", "acc_y4", "acc_y6", "acc_y2", "acc_y5", "dte", "mesh_force")
 _KINDS = {"disp": _kernels.DISP, "vel": _kernels.VEL, "acc": _kernels.ACC}
-_UNITS = {
-    ("disp", "y"): "m", ("vel", "y"): "m/s", ("acc", "y"): "m/s^2",
-    ("disp", "theta"): "rad", ("vel", "theta"): "rad/s", ("acc", "theta"): "rad/s^2",
-}
 ALL_CHANNELS = tuple(f"{k}_{d}" for k in _KINDS for d in DOF_NAMES) + ("dte", "mesh_force")
-#: Channels of the sensor path (gearlib.signals.sensor), added after the requested ones when it is on.
-SENSOR_CHANNELS = ("acc_housing", "tacho")
 # what the housing path integrates: the bearing stations' displacement and velocity
 _BEARING_CHANNELS = tuple(f"{k}_{d}" for k in ("disp", "vel") for d in GROUNDS)
 _CHUNK_STEPS = 1 << 17  # steps per kernel call between progress-bar updates
@@ -80,22 +74,6 @@ _KAISER_BETA = 10.0
 
 class SimulationDiverged(RuntimeError):
     """The state became non-finite during the integration."""
-
-
-def channel_unit(name: str) -> str:
-    """SI unit of an output channel (``time_s``, ``<kind>_<dof>``, ``dte``, ``mesh_force``, ``SENSOR_CHANNELS``)."""
-    if name == "time_s":
-        return "s"
-    if name == "dte":
-        return "m"
-    if name == "mesh_force":
-        return "N"
-    if name == "acc_housing":
-        return "m/s^2"
-    if name == "tacho":
-        return "V"
-    kind, dof = name.split("_", 1)
-    return _UNITS[(kind, dof.rstrip("0123456789"))]
 
 
 def _channel_codes(channels) -> tuple[np.ndarray, np.ndarray]:
@@ -353,7 +331,7 @@ def simulate(
         The state became non-finite.
     """
     if not isinstance(system, System):
-        raise ParameterError(f"system must be a gearlib.parameters.System, got {type(system).__name__}")
+        raise ParameterError(f"system must be a gearlib.core.parameters.System, got {type(system).__name__}")
     _check_operating_point(input_torque_Nm, speed_rpm, duration_s, fs_hz, transient_s, step_safety)
     _check_tables(stiffness_N_per_m, static_error_m)
     _channel_codes(channels)
@@ -480,7 +458,7 @@ def write_simulation(
         The written file. Its metadata hold the operating point, the step, the gear teeth, the
         full merged configuration and the gearlib version.
     """
-    from gearlib.data.io import write_parquet
+    from gearlib.core.io import write_parquet
     from gearlib.physics.mesh_stiffness import stiffness_table_from_config
 
     config = load_config(config_path)

@@ -66,69 +66,8 @@ from typing import Any
 import numpy as np
 
 from gearlib.physics.gear_errors import PairErrors, draw_errors, mesh_excitation
-from gearlib.parameters import GearPair, ParameterError, Shaft, System, check_integer, check_range
-
-NOISE_STREAM = 2
-"""Spawn-key tag of the sensor noise draws (used by :mod:`gearlib.data.dataset`)."""
-SPECIMEN_STREAM = 3
-"""Spawn-key tag of a specimen's draws (:func:`specimen_seed`)."""
-TORQUE_STREAM = 4
-"""Spawn-key tag of a run's torque draw."""
-BASELINE_KEY = 1
-"""Extra seed-key element of a baseline run's draws (torque, sensor noise): a baseline record is
-a run of its own, recorded before the monitored history, not a copy of the q = 0 run."""
-SHAFT_PART, ERRORS_PART = 0, 1
-"""The parts of a specimen drawn from separate streams: shaft/bearing scatter, gear errors (so a
-variant's error model, however many numbers it draws, leaves the scatter unchanged)."""
-
-
-def grid_key(crack_depth_mm: float, input_torque_Nm: float, speed_rpm: float) -> tuple[int, int, int]:
-    """Integer identity of a grid point: crack depth [µm], input torque [mN·m], speed [mrpm]."""
-    return (round(crack_depth_mm * 1000), round(input_torque_Nm * 1000), round(speed_rpm * 1000))
-
-
-def run_seed(
-    seed: int,
-    stream: int,
-    crack_depth_mm: float,
-    input_torque_Nm: float,
-    speed_rpm: float,
-    specimen: int,
-    *extra: int,
-) -> np.random.SeedSequence:
-    """Seed sequence of one run's random stream.
-
-    Parameters
-    ----------
-    seed : int
-        Root seed of the configuration (``seed``).
-    stream : int
-        :data:`TORQUE_STREAM` or :data:`NOISE_STREAM`.
-    crack_depth_mm, input_torque_Nm, speed_rpm : float
-        Grid point: crack depth q [mm], input torque T_p [N·m], pinion speed [rpm].
-    specimen : int
-        Specimen index (0, 1, ...).
-    *extra : int
-        Further non-negative integers that separate sub-streams (channel, noise level).
-
-    Returns
-    -------
-    numpy.random.SeedSequence
-    """
-    key = (stream, *grid_key(crack_depth_mm, input_torque_Nm, speed_rpm), int(specimen), *extra)
-    if min(key) < 0:
-        raise ParameterError(f"seed key {key} must be non-negative (negative grid value or specimen)")
-    return np.random.SeedSequence(int(seed), spawn_key=key)
-
-
-def specimen_seed(seed: int, specimen: int, part: int) -> np.random.SeedSequence:
-    """Seed sequence of one part (:data:`SHAFT_PART`, :data:`ERRORS_PART`) of a specimen's draws.
-
-    It depends on the root ``seed`` and the specimen index only: not on the grid point, the run
-    or the variant.
-    """
-    specimen = check_integer("specimen", specimen, 0)
-    return np.random.SeedSequence(int(seed), spawn_key=(SPECIMEN_STREAM, specimen, int(part)))
+from gearlib.core.parameters import GearPair, ParameterError, Shaft, System, check_range
+from gearlib.core.seeds import BASELINE_KEY, ERRORS_PART, SHAFT_PART, TORQUE_STREAM, run_seed, specimen_seed
 
 
 @dataclass(frozen=True)
@@ -204,7 +143,7 @@ def specimen_of(config: dict[str, Any], specimen: int) -> Specimen:
     Parameters
     ----------
     config : dict
-        A variant's configuration (:func:`gearlib.parameters.variant_config`).
+        A variant's configuration (:func:`gearlib.core.parameters.variant_config`).
     specimen : int
         Specimen index.
 
@@ -222,7 +161,7 @@ def specimen_of(config: dict[str, Any], specimen: int) -> Specimen:
     errors = config.get("errors")
     if errors is None:
         raise ParameterError("the configuration has no errors section: lay a variant over it "
-                             "(gearlib.parameters.variant_config)")
+                             "(gearlib.core.parameters.variant_config)")
     stiffness, damping = draw_shaft_factors(specimen_seed(config["seed"], specimen, SHAFT_PART),
                                             s["stiffness_scatter_rel"], s["damping_scatter_rel"])
     drawn = draw_errors(specimen_seed(config["seed"], specimen, ERRORS_PART), errors, GearPair.from_config(config))
@@ -273,7 +212,7 @@ def simulate_specimen(
     Parameters
     ----------
     config : dict
-        A variant's configuration (:func:`gearlib.parameters.variant_config`): the physics
+        A variant's configuration (:func:`gearlib.core.parameters.variant_config`): the physics
         sections, ``seed``, ``specimens``, ``errors`` and ``variant``.
     stiffness_table : pandas.DataFrame
         Mesh stiffness over one pinion revolution for this crack depth.

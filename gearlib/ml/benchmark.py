@@ -42,7 +42,6 @@ and versions.
 from __future__ import annotations
 
 import json
-import sys
 import time
 from dataclasses import dataclass, field
 from itertools import product
@@ -78,9 +77,9 @@ from sklearn.preprocessing import StandardScaler
 from sklearn.svm import SVC, SVR
 
 from gearlib import __version__
-from gearlib.data.io import atomic_path, write_parquet
-from gearlib.data.dataset import sha256
-from gearlib.parameters import ParameterError
+from gearlib.core.io import atomic_path, sha256, write_parquet
+from gearlib.core.progress import progress
+from gearlib.core.parameters import ParameterError
 from gearlib.ml.protocols import PROTOCOLS, depth_class_um, inner_cv, outer_splits
 
 TASKS = ("detection", "severity", "regression")
@@ -622,27 +621,6 @@ def _run_fold(unit: _Unit, fold, X_train, y_train, g_train, tests, classes, cfg,
                     "predicted_class": class_name(unit.task, pred), "count": int(cm[i, j]),
                 })
     return score_rows, confusion_rows
-
-
-def progress(results, labels: Sequence[str], log: TextIO | None, desc: str):
-    """Yield ``results`` (one per label, in order), reporting each as it arrives.
-
-    One line per result to ``log`` (``desc [k/N] label; R remain``) and, when the process's
-    original standard error is a terminal (Snakemake scripts redirect ``sys.stderr`` to the
-    log), a tqdm bar there, as ``gearlib simulate`` shows.
-    """
-    from tqdm.auto import tqdm
-
-    terminal = sys.__stderr__ is not None and sys.__stderr__.isatty()
-    n = len(labels)
-    t0 = time.perf_counter()
-    with tqdm(total=n, desc=desc, disable=not terminal, file=sys.__stderr__, leave=False) as bar:
-        for k, (result, label) in enumerate(zip(results, labels), 1):
-            if log is not None:
-                print(f"{desc} [{k}/{n}] {label}; {n - k} remain ({time.perf_counter() - t0:.0f} s)",
-                      file=log, flush=True)
-            bar.update(1)
-            yield result
 
 
 def _experiments(cfg: BenchmarkConfig, unit: "_Unit", clean: float) -> str:

@@ -82,7 +82,7 @@ from sklearn.preprocessing import StandardScaler
 from sklearn.svm import OneClassSVM
 
 from gearlib.ml import pod
-from gearlib.parameters import ParameterError
+from gearlib.core.parameters import ParameterError
 
 ONE_CLASS = ("mahalanobis", "isolation_forest", "one_class_svm", "elliptic_envelope")
 """Multivariate detectors fitted on healthy windows only."""
@@ -616,7 +616,8 @@ def evaluate_detection(cfg: DetectionConfig, bench, features, spectra=None, n_jo
     from joblib import Parallel, delayed
 
     from gearlib.signals.features import BASELINE_FEATURE_NAMES
-    from gearlib.ml.benchmark import SPECTRUM_MODELS, progress
+    from gearlib.ml.benchmark import SPECTRUM_MODELS
+    from gearlib.core.progress import progress
     from gearlib.ml.protocols import outer_splits
 
     levels = features.levels()

@@ -29,7 +29,7 @@ import numpy as np
 import pandas as pd
 from scipy import optimize, special, stats
 
-from gearlib.parameters import ParameterError
+from gearlib.core.parameters import ParameterError
 
 LINKS = ("logit", "probit")
 SCALES = ("log", "linear")

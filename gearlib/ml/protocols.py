@@ -36,7 +36,7 @@ import numpy as np
 import pandas as pd
 from sklearn.model_selection import LeaveOneGroupOut, StratifiedGroupKFold, StratifiedKFold
 
-from gearlib.parameters import ParameterError
+from gearlib.core.parameters import ParameterError
 
 PROTOCOLS = (
     "group_by_run",

@@ -20,7 +20,7 @@ import numpy as np
 from scipy.optimize import brentq
 from scipy.special import ellipe, ellipk
 
-from gearlib.parameters import check_integer, check_range
+from gearlib.core.parameters import check_integer, check_range
 
 
 def _ellipse_eccentricity_sq(curvature_ratio: float) -> float:

@@ -35,7 +35,7 @@ import numpy as np
 from scipy.optimize import brentq
 
 from gearlib.physics.geometry import ToothProfile
-from gearlib.parameters import ParameterError, check_range
+from gearlib.core.parameters import ParameterError, check_range
 
 G_READINGS = ("half_thickness", "crack_tip")
 

@@ -58,7 +58,7 @@ from threadpoolctl import threadpool_limits
 
 from gearlib.physics.crack import pitch_crack
 from gearlib.physics.geometry import MeshGeometry, ToothProfile, mesh_geometry
-from gearlib.parameters import GearPair, ParameterError, check_integer, check_range
+from gearlib.core.parameters import GearPair, ParameterError, check_integer, check_range
 
 
 class FEMError(RuntimeError):

@@ -87,7 +87,7 @@ from typing import Any
 
 import numpy as np
 
-from gearlib.parameters import GearPair, ParameterError, check_integer, check_range
+from gearlib.core.parameters import GearPair, ParameterError, check_integer, check_range
 
 ERROR_MODELS = ("ideal", "iso1328")
 """``ideal``: one profile offset per pinion tooth (the idealised gears); ``iso1328``: both gears
@@ -272,7 +272,7 @@ def draw_iso1328(seed_sequence: np.random.SeedSequence, gears: GearPair, grade: 
     Parameters
     ----------
     seed_sequence : numpy.random.SeedSequence
-        The specimen's errors stream (:func:`gearlib.dynamics.variation.specimen_seed`).
+        The specimen's errors stream (:func:`gearlib.core.seeds.specimen_seed`).
     gears : GearPair
         Module, tooth numbers (reference diameters m z) and pressure angle.
     grade : int
@@ -402,7 +402,7 @@ def runout_modulation(system, errors: PairErrors, input_torque_Nm: float, speed_
 
     Parameters
     ----------
-    system : gearlib.parameters.System
+    system : gearlib.core.parameters.System
         Inertias I_1..I_6 and the gears.
     errors : PairErrors
         Their eccentricities.

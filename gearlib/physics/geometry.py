@@ -32,7 +32,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import brentq
 
-from gearlib.parameters import GearPair, ParameterError
+from gearlib.core.parameters import GearPair, ParameterError
 
 
 def involute(angle_rad):

@@ -49,8 +49,8 @@ from scipy.optimize import brentq
 
 from gearlib.physics.crack import G_READINGS, PitchCrack, pitch_crack, section_properties
 from gearlib.physics.geometry import MeshGeometry, ToothProfile, mesh_geometry
-from gearlib.data.io import write_parquet
-from gearlib.parameters import GearPair, ParameterError, check_integer, check_range, load_config
+from gearlib.core.io import write_parquet
+from gearlib.core.parameters import GearPair, ParameterError, check_integer, check_range, load_config
 
 # Sainsot, Velex and Duverger (2004), Table 1: X*(h_f, theta_f) = A/theta_f^2 + B h_f^2
 # + C h_f/theta_f + D/theta_f + E h_f + F for X* = L*, M*, P*, Q* (rows); valid for
@@ -448,7 +448,7 @@ def stiffness_table_from_config(config: dict[str, Any], crack_depth_m: float, ad
     Parameters
     ----------
     config : dict
-        A merged configuration (`gearlib.parameters.load_config`).
+        A merged configuration (`gearlib.core.parameters.load_config`).
     crack_depth_m : float
         Crack depth q [m].
     added_compliance : callable, optional
@@ -465,7 +465,7 @@ def write_stiffness_table(path: str | Path, crack_depth_m: float, config_path: s
     ``tooth_width_m``), the crack model ``stiffness_method`` (``pem`` or ``fem``: the healthy
     pair plus the finite-element dC of `gearlib.physics.fem`), the stiffness-model settings,
     ``crack_depth_m``, ``crack_angle_deg``,
-    the contact ratio and the healthy mean mesh stiffness; `gearlib.data.io` adds the version.
+    the contact ratio and the healthy mean mesh stiffness; `gearlib.core.io` adds the version.
     Bad input raises `ParameterError` before anything is written.
 
     Parameters

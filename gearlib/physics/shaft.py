@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import math
 
-from gearlib.parameters import ParameterError, check_range
+from gearlib.core.parameters import ParameterError, check_range
 
 # Euler-Bernoulli deflection coefficient c_b (delta = F l^3 / (c_b E I)) and the fraction of
 # the length that carries the shear force for each supported case (delta_s = F l c_s / (kappa G A)).

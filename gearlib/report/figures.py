@@ -19,11 +19,8 @@ import pandas as pd
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
+from gearlib.core.channels import channel_label, channel_unit
 from gearlib.signals.features import in_signal_unit
-
-_KIND_NAMES = {"disp": "displacement", "vel": "velocity", "acc": "acceleration"}
-_DOF_NAMES = {"1": "bearing 1", "2": "pinion", "3": "bearing 3", "4": "bearing 4",
-              "5": "gear", "6": "bearing 6"}
 
 #: Axis label of each classification / regression score column.
 METRIC_LABELS = {
@@ -35,19 +32,6 @@ METRIC_LABELS = {
 }
 
 FIGURE_DPI = 100
-
-
-def channel_label(channel: str) -> str:
-    """Readable axis label with SI unit, e.g. ``pinion acceleration acc_y2 [m/s^2]``."""
-    from gearlib.dynamics.simulate import channel_unit
-
-    unit = channel_unit(channel)
-    if channel == "dte":
-        return f"transmission error u [{unit}]"
-    if channel == "mesh_force":
-        return f"mesh force F_m [{unit}]"
-    kind, _, dof = channel.partition("_")
-    return f"{_DOF_NAMES.get(dof[-1], dof)} {_KIND_NAMES[kind]} {channel} [{unit}]"
 
 
 def figure_png(fig: Figure, dpi: int = FIGURE_DPI) -> bytes:
@@ -308,8 +292,6 @@ def spectrum_figure(
         One row per crack depth, logarithmic amplitude axes: (left) 0 to (harmonics + 0.5) f_m
         with the harmonics marked, (right) the zoom with the sidebands marked.
     """
-    from gearlib.dynamics.simulate import channel_unit
-
     depths = sorted(spectra)
     colors = _depth_colors(depths)
     fig, ax = _figure(len(depths), 2, 13.0, 2.3 * len(depths) + 0.6,

@@ -23,8 +23,9 @@ import pandas as pd
 from matplotlib.figure import Figure
 
 from gearlib import __version__
+from gearlib.core.channels import channel_unit
 from gearlib.report import figures
-from gearlib.data.io import atomic_path, read_metadata, read_units
+from gearlib.core.io import atomic_path, read_metadata, read_units
 from gearlib.report.table3 import PAPER_TABLE3, TABLE3_INDICES, table3_trends
 
 #: Figure names of each report, in page order (also the PNG file names, ``<name>.png``).
@@ -248,7 +249,7 @@ def g_reading_comparison(config: Mapping[str, Any], crack_depths_mm: Sequence[fl
 
     from gearlib.physics.crack import G_READINGS
     from gearlib.physics.mesh_stiffness import StiffnessModel, mesh_stiffness_revolution
-    from gearlib.parameters import GearPair
+    from gearlib.core.parameters import GearPair
 
     gears = GearPair.from_config(config)
     base = StiffnessModel.from_config(config)
@@ -382,7 +383,6 @@ def paper_report(
     fem_summary, fem_curves : DataFrame
         The crack model against finite elements (`gearlib.physics.fem.pem_fem_comparison`).
     """
-    from gearlib.dynamics.simulate import channel_unit
 
     gp = config["gear_pair"]
     z1 = int(gp["teeth_pinion"])
@@ -658,7 +658,6 @@ def dataset_report(
                "Windows per operating condition and label (a window is counted once, not per "
                "channel or noise level).")
     rep.heading("Feature distributions by crack depth")
-    from gearlib.dynamics.simulate import channel_unit
 
     rep.figure("feature_distributions",
                figures.feature_distribution_figure(view, feature_names, units, channel_unit(channel)),

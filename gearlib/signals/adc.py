@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from gearlib.parameters import ParameterError, check_integer, check_range
+from gearlib.core.parameters import ParameterError, check_integer, check_range
 
 
 def lsb(bits: int, full_scale: float) -> float:

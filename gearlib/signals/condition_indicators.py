@@ -31,7 +31,7 @@ import scipy.fft
 import scipy.signal
 
 from gearlib.signals.indices import NULL_RTOL, as_signal
-from gearlib.parameters import ParameterError, check_range
+from gearlib.core.parameters import ParameterError, check_range
 from gearlib.signals.spectrum import amplitude_spectrum, check_teeth, envelope, mesh_band_hz, shaft_frequency_hz
 
 #: Default angular resolution of the TSA [samples per pinion revolution]: orders up to 511,

@@ -29,8 +29,8 @@ import pandas as pd
 
 from gearlib.signals import condition_indicators as ci
 from gearlib.signals.indices import NULL_RTOL, TIME_DOMAIN_UNITS, as_signal, time_domain_indices
-from gearlib.data.io import read_metadata, read_units
-from gearlib.parameters import ParameterError, check_range
+from gearlib.core.io import read_metadata, read_units
+from gearlib.core.parameters import ParameterError, check_range
 from gearlib.signals.spectrum import (
     amplitude_spectrum,
     check_resolved,

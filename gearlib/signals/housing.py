@@ -32,7 +32,7 @@ from typing import Sequence
 
 import numpy as np
 
-from gearlib.parameters import ParameterError, check_range
+from gearlib.core.parameters import ParameterError, check_range
 from gearlib.signals.sensor import Resonance
 
 #: Decay of a housing mode's free vibration the discarded transient must allow for: exp(-11.5),

@@ -20,7 +20,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.stats
 
-from gearlib.parameters import ParameterError
+from gearlib.core.parameters import ParameterError
 
 #: Relative level below which a signal (or a signal derived from it) counts as zero to round-off:
 #: 1e-10 of the reference scale (200 dB down), far above float64 round-off (~1e-16) and far

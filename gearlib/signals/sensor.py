@@ -23,7 +23,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
-from gearlib.parameters import ParameterError, check_integer, check_range
+from gearlib.core.parameters import ParameterError, check_integer, check_range
 
 #: Largest number of housing resonances a path may have.
 MAX_RESONANCES = 2

@@ -17,7 +17,7 @@ import scipy.fft
 import scipy.signal
 
 from gearlib.signals.indices import NULL_RTOL, as_signal
-from gearlib.parameters import ParameterError, check_range
+from gearlib.core.parameters import ParameterError, check_range
 
 #: Sidebands each side of the mesh line summed in the sideband energy ratio (Hanna et al. 2011).
 SER_SIDEBANDS = 6

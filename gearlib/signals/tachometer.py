@@ -26,7 +26,7 @@ from __future__ import annotations
 import numpy as np
 
 from gearlib.signals.indices import as_signal
-from gearlib.parameters import ParameterError, check_range
+from gearlib.core.parameters import ParameterError, check_range
 
 #: Torsional coordinate whose angle the probe reads: the pinion shaft's drive end (station 1).
 TACHO_DOF = "theta1"

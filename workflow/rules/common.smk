@@ -5,8 +5,9 @@ import pandas as pd
 from snakemake.utils import Paramspace
 
 from gearlib.data.dataset import recorded_duration_s, window_starts
+from gearlib.core.channels import DEFAULT_CHANNELS
 from gearlib.signals.housing import check_resonances
-from gearlib.parameters import ParameterError, variant_config
+from gearlib.core.parameters import ParameterError, variant_config
 from gearlib.signals.sensor import sensor_config
 
 
@@ -44,8 +45,6 @@ def check_sensor(config):
     if sensor.housing:
         check_resonances(sensor.housing.resonances, config["simulation"]["fs_hz"], config["simulation"]["transient_s"])
     if sensor.adc:
-        from gearlib.dynamics.simulate import DEFAULT_CHANNELS  # numba and scipy: only when needed
-
         channels = DEFAULT_CHANNELS + (("acc_housing",) if sensor.housing else ())
         unknown = sorted(set(sensor.adc.full_scale) - set(channels))
         if unknown:

@@ -1,7 +1,7 @@
 $schema: "https://json-schema.org/draft/2020-12/schema"
 description: >
   gearlib workflow configuration (config/config.yaml, optionally overlaid by --configfile).
-  SI units unless the key's name says otherwise. Ranges match gearlib.parameters' checks.
+  SI units unless the key's name says otherwise. Ranges match gearlib.core.parameters' checks.
   `default:` values fill keys missing from the config when snakemake.utils.validate runs.
 type: object
 

@@ -1,7 +1,7 @@
 $schema: "https://json-schema.org/draft/2020-12/schema"
 description: >
   The sections of a dataset variant (config/variants/<name>.yaml), checked on the configuration
-  with the variant laid over it (gearlib.parameters.variant_config). `default:` values fill
+  with the variant laid over it (gearlib.core.parameters.variant_config). `default:` values fill
   missing keys. Other sections are the workflow configuration's (config.schema.yaml).
 type: object
 required: [variant, errors]

@@ -6,7 +6,7 @@ import time
 sys.stderr = open(snakemake.log[0], "w", buffering=1)
 
 from gearlib.physics.fem import ADDED_COMPLIANCE_UNITS, added_compliance_from_config
-from gearlib.data.io import write_parquet
+from gearlib.core.io import write_parquet
 
 crack_depth_m = float(snakemake.wildcards.q) * 1e-3
 start = time.perf_counter()

@@ -4,8 +4,8 @@ import sys
 
 sys.stderr = open(snakemake.log[0], "w", buffering=1)
 
-from gearlib.data.io import write_parquet
-from gearlib.parameters import load_config
+from gearlib.core.io import write_parquet
+from gearlib.core.parameters import load_config
 from gearlib.report.pages import g_reading_comparison
 
 config = load_config(snakemake.input.config)

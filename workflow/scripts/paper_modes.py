@@ -4,7 +4,7 @@ import sys
 
 sys.stderr = open(snakemake.log[0], "w", buffering=1)
 
-from gearlib.data.io import atomic_path
+from gearlib.core.io import atomic_path
 from gearlib.dynamics.modes import modes_report
 
 text = modes_report(config_path=snakemake.input.config, as_json=True)

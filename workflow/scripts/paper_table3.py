@@ -6,7 +6,7 @@ sys.stderr = open(snakemake.log[0], "w", buffering=1)
 
 import pandas as pd
 
-from gearlib.data.io import read_metadata, write_parquet
+from gearlib.core.io import read_metadata, write_parquet
 from gearlib.report.table3 import table3
 
 signals = {read_metadata(p)["crack_depth_m"]: pd.read_parquet(p) for p in snakemake.input}

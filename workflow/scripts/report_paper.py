@@ -5,7 +5,7 @@ from pathlib import Path
 
 sys.stderr = open(snakemake.log[0], "w", buffering=1)
 
-from gearlib.parameters import load_config
+from gearlib.core.parameters import load_config
 from gearlib.report.pages import write_paper_report
 
 config = load_config(snakemake.input.config)

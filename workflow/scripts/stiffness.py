@@ -7,7 +7,7 @@ sys.stderr = open(snakemake.log[0], "w", buffering=1)
 import pandas as pd
 
 from gearlib.physics.fem import added_compliance_interpolant
-from gearlib.data.io import write_parquet
+from gearlib.core.io import write_parquet
 from gearlib.physics.mesh_stiffness import STIFFNESS_UNITS, stiffness_method, stiffness_table_from_config
 
 config = snakemake.params.config

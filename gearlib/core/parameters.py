@@ -72,7 +72,7 @@ def _default_config_path() -> Path:
     packaged = Path(__file__).with_name("default_config.yaml")
     if packaged.is_file():
         return packaged
-    return Path(__file__).resolve().parents[1] / "config" / "config.yaml"
+    return Path(__file__).resolve().parents[2] / "config" / "config.yaml"
 
 
 def _merge(base: dict, override: dict) -> dict:
@@ -119,7 +119,7 @@ def _default_variants_dir() -> Path:
     packaged = Path(__file__).with_name("variants")
     if packaged.is_dir():
         return packaged
-    return Path(__file__).resolve().parents[1] / "config" / "variants"
+    return Path(__file__).resolve().parents[2] / "config" / "variants"
 
 
 def variant_config(config: dict[str, Any], name: str, directory: str | Path | None = None) -> dict[str, Any]:

@@ -1,4 +1,4 @@
-"""Parquet files with gearlib metadata, written atomically.
+"""Parquet files with gearlib metadata, written atomically; file checksums and package versions.
 
 Every table gearlib writes carries, in the Parquet schema metadata, a JSON document under the
 key ``gearlib`` (parameters used, gearlib version, anything the writer adds) and the unit of
@@ -8,9 +8,12 @@ and renamed into place, so a killed job never leaves a truncated file behind.
 
 from __future__ import annotations
 
+import hashlib
 import json
 import os
+import platform
 import tempfile
+from importlib import metadata as importlib_metadata
 from pathlib import Path
 from typing import Any
 
@@ -119,3 +122,27 @@ def read_units(path: str | Path) -> dict[str, str]:
     """Return the column units stored in a Parquet file (empty if it has none)."""
     raw = pq.read_schema(path).metadata or {}
     return json.loads(raw[UNITS_KEY]) if UNITS_KEY in raw else {}
+
+
+PACKAGES = ("numpy", "scipy", "numba", "pandas", "pyarrow", "pyyaml", "snakemake", "scikit-learn")
+"""Packages whose versions the dataset card records."""
+
+
+def sha256(path: str | Path) -> str:
+    """Hex sha256 of a file."""
+    digest = hashlib.sha256()
+    with open(path, "rb") as fh:
+        for block in iter(lambda: fh.read(1 << 20), b""):
+            digest.update(block)
+    return digest.hexdigest()
+
+
+def package_versions() -> dict[str, str]:
+    """Python and the versions of the packages the dataset was made with."""
+    versions = {"python": platform.python_version(), "gearlib": __version__}
+    for name in PACKAGES:
+        try:
+            versions[name] = importlib_metadata.version(name)
+        except importlib_metadata.PackageNotFoundError:
+            versions[name] = "not installed"
+    return versions

@@ -1,0 +1,13 @@
+"""Channel names, units and labels."""
+
+import pytest
+
+from gearlib.core.channels import channel_label
+
+
+@pytest.mark.parametrize("channel, label", [("acc_y2", "pinion acceleration acc_y2 [m/s^2]"),
+                                            ("vel_theta5", "gear velocity vel_theta5 [rad/s]"),
+                                            ("dte", "transmission error u [m]"),
+                                            ("mesh_force", "mesh force F_m [N]")])
+def test_channel_label(channel, label):
+    assert channel_label(channel) == label
