@@ -82,7 +82,7 @@ seed: 20261213                     # root of every random draw (specimens, torqu
 
 # The datasets one run builds: each variant is config/variants/<name>.yaml, holding only the
 # sections that differ between variants (errors: the gears' manufacturing errors; sensor: the
-# path to the sensor, gearlib.signals.sensor).
+# path to the sensor, gearlib.sensors.path).
 variants: [idealised, realistic]
 
 # A specimen is one manufactured gear pair: its shaft/bearing scatter and its gear errors are

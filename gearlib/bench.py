@@ -25,11 +25,15 @@ import time
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from gearlib.dynamics import _kernels
-from gearlib.physics.mesh_stiffness import stiffness_table_from_config
-from gearlib.dynamics.model import DOF_NAMES, N_DOF, build_model
+from gearlib.core.io import write_parquet
 from gearlib.core.parameters import System, load_config, variant_config
+from gearlib.data.dataset import recorded_duration_s
+from gearlib.dynamics import _kernels
+from gearlib.dynamics.model import DOF_NAMES, N_DOF, build_model
 from gearlib.dynamics.simulate import integrate, simulate, step_for_output
+from gearlib.dynamics.variation import simulate_runs, simulate_specimen
+from gearlib.physics.stiffness_table import stiffness_table_from_config
+from gearlib.sensors.path import sensor_config
 
 _RTOLS = (1e-6, 3e-7, 1e-7, 3e-8, 1e-8, 3e-9, 1e-9, 3e-10, 1e-10)
 _STATE_CHANNELS = tuple(f"disp_{d}" for d in DOF_NAMES) + tuple(f"vel_{d}" for d in DOF_NAMES)
@@ -242,9 +246,6 @@ STARTUP_PHASES = ("interpreter", "snakemake_preamble", "imports", "kernel_load")
 
 def _job_runs(config: dict, crack_depth_mm: float, points) -> list[tuple]:
     """The workflow's runs (q, T_p, speed, specimen, recorded duration) at ``points`` of one crack depth."""
-    from gearlib.data.dataset import recorded_duration_s
-    from gearlib.signals.sensor import sensor_config
-
     f, fs = config["features"], config["simulation"]["fs_hz"]
     tacho = sensor_config(config).tachometer
     return [(crack_depth_mm, float(T), float(n), r,
@@ -309,9 +310,6 @@ def run_pipeline_benchmark(config_path=None, threads: int = 2) -> dict:
         and ``runs_per_wall_s`` over its jobs. CPU times are robust to a shared machine; wall
         times are not (``load_average`` gives the machine's 1-minute load when it ended).
     """
-    from gearlib.core.io import write_parquet
-    from gearlib.physics.mesh_stiffness import stiffness_table_from_config
-
     config = _first_variant(load_config(config_path))
     q = max(float(v) for v in config["grid"]["crack_depth_mm"])
     points = _grid_points(config)
@@ -374,9 +372,6 @@ def run_batch_benchmark(config_path=None, runs: int = 8, threads: int = 2, repea
         ``one_by_one_runs_per_s``, ``batch_runs_per_s``, ``speedup`` (their ratio),
         ``gil_free_share``, ``amdahl_bound`` and ``load_average`` (1 minute, at the end).
     """
-    from gearlib.physics.mesh_stiffness import stiffness_table_from_config
-    from gearlib.dynamics.variation import simulate_runs, simulate_specimen
-
     config = _first_variant(load_config(config_path))
     q = max(float(v) for v in config["grid"]["crack_depth_mm"])
     batch = _job_runs(config, q, _grid_points(config))[:runs]
@@ -409,8 +404,6 @@ def _gil_free_share(config: dict, table, runs) -> float:
     :func:`gearlib.dynamics.simulate.integrate` and the anti-alias filter call, for this measurement only.
     """
     import scipy.signal
-
-    from gearlib.dynamics.variation import simulate_specimen
 
     spent = [0.0]
 

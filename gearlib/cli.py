@@ -60,7 +60,7 @@ def _add_stiffness(sub: argparse._SubParsersAction) -> None:
 
 
 def _run_stiffness(args: argparse.Namespace) -> int:
-    from gearlib.physics.mesh_stiffness import write_stiffness_table
+    from gearlib.physics.stiffness_table import write_stiffness_table
 
     path = write_stiffness_table(args.out, crack_depth_m=_si(args, "crack_depth_m"), config_path=args.config,
                                  method=args.method)
@@ -82,7 +82,7 @@ def _add_simulate(sub: argparse._SubParsersAction) -> None:
 
 
 def _run_simulate(args: argparse.Namespace) -> int:
-    from gearlib.dynamics.simulate import write_simulation
+    from gearlib.dynamics.signal_file import write_simulation
 
     path = write_simulation(
         args.out,

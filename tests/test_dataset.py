@@ -436,8 +436,8 @@ def test_sensor_path_tables_tacho_windows_housing_channel_and_quantised_samples(
     """One real run of the realistic variant's sensor path (errors of the idealised one, to stay lean)."""
     from gearlib.signals.adc import lsb
     from gearlib.signals.condition_indicators import TACHO_MARGIN
-    from gearlib.physics.mesh_stiffness import stiffness_table_from_config
-    from gearlib.signals.sensor import sensor_config
+    from gearlib.physics.stiffness_table import stiffness_table_from_config
+    from gearlib.sensors.path import sensor_config
     from gearlib.dynamics.variation import simulate_specimen
 
     base = load_config()

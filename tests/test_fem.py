@@ -11,11 +11,14 @@ import math
 from dataclasses import replace
 
 import numpy as np
-import pandas as pd
 import pytest
 from scipy.integrate import quad
 
-from gearlib.physics import fem
+from gearlib.physics.fem.comparison import pem_fem_comparison
+from gearlib.physics.fem.crack import crack_compliance
+from gearlib.physics.fem.mesh import fillet_points, mesh_with_slit
+from gearlib.physics.fem.settings import FEMError, FEMSettings
+from gearlib.physics.fem.solve import ElasticBody, compliances, contact_forces, patch_load
 from gearlib.physics.geometry import mesh_geometry
 from gearlib.core.parameters import GearPair, ParameterError, load_config
 
@@ -41,16 +44,16 @@ def _rectangle(width, height, crack_depth=None):
 
 
 def _uniform_load(body, curve, coordinate, length, direction):
-    return fem.patch_load(body, curve, lambda xy: xy[coordinate], 0.0, length, np.asarray(direction, float))[:, None]
+    return patch_load(body, curve, lambda xy: xy[coordinate], 0.0, length, np.asarray(direction, float))[:, None]
 
 
 def test_cantilever_strip_matches_timoshenko_beam():
     # L/H = 5: the shear term is 3 % of the deflection, so leaving it out would fail the 1 % check
     length, height = 0.05, 0.01
-    slit = fem.mesh_with_slit(_rectangle(length, height), height / 4, [])
+    slit = mesh_with_slit(_rectangle(length, height), height / 4, [])
     slit.curves = {"clamp": slit.curves["left"], "end": slit.curves["right"]}
-    body = fem.ElasticBody(slit, E, NU, B, ["clamp"])
-    c = fem.compliances(body, _uniform_load(body, "end", 1, height, [0.0, 1.0]), 0.0, 10)["cracked"][0]
+    body = ElasticBody(slit, E, NU, B, ["clamp"])
+    c = compliances(body, _uniform_load(body, "end", 1, height, [0.0, 1.0]), 0.0, 10)["cracked"][0]
     inertia, shear_modulus = B * height**3 / 12, E / (2 * (1 + NU))
     kappa = 10 * (1 + NU) / (12 + 11 * NU)  # Cowper (1966), rectangle
     timoshenko = length**3 / (3 * E * inertia) + length / (kappa * shear_modulus * B * height)
@@ -71,9 +74,9 @@ def test_edge_cracked_strip_added_compliance_matches_tada_paris_irwin(a_over_w):
     compliance = {}
     for depth in (None, a_over_w * width):
         refine = [("left", width / 50, 0.5 * width), ("crack_tip", width / 500, 0.2 * width)] if depth else []
-        slit = fem.mesh_with_slit(_rectangle(width, height, depth), width / 8, refine)
-        body = fem.ElasticBody(slit, E, NU, B, ["bottom"])
-        compliance[depth] = fem.compliances(body, _uniform_load(body, "top", 0, width, [0.0, 1.0]), 0.0, 10)
+        slit = mesh_with_slit(_rectangle(width, height, depth), width / 8, refine)
+        body = ElasticBody(slit, E, NU, B, ["bottom"])
+        compliance[depth] = compliances(body, _uniform_load(body, "top", 0, width, [0.0, 1.0]), 0.0, 10)
     cracked = compliance[a_over_w * width]
     added = cracked["cracked"][0] - compliance[None]["cracked"][0]
     assert added == pytest.approx(_tada_added_compliance(a_over_w), rel=0.02)
@@ -85,11 +88,11 @@ def test_tied_crack_faces_are_the_uncracked_body_on_the_same_mesh():
     width, height = 0.01, 0.03
     results = []
     for open_slit in (True, False):
-        slit = fem.mesh_with_slit(_rectangle(width, height, 0.4 * width), width / 8,
+        slit = mesh_with_slit(_rectangle(width, height, 0.4 * width), width / 8,
                                   [("left", width / 30, width)], open_slit=open_slit)
-        body = fem.ElasticBody(slit, E, NU, B, ["bottom"])
+        body = ElasticBody(slit, E, NU, B, ["bottom"])
         # a shear load, so that the tied faces carry normal and tangential forces
-        results.append(fem.compliances(body, _uniform_load(body, "top", 0, width, [1.0, 0.0]), 0.0, 10))
+        results.append(compliances(body, _uniform_load(body, "top", 0, width, [1.0, 0.0]), 0.0, 10))
     assert results[0]["tied"][0] == pytest.approx(results[1]["cracked"][0], rel=1e-9)
     assert results[0]["cracked"][0] > results[0]["tied"][0] * (1 + 1e-3)
 
@@ -99,14 +102,14 @@ def gears():
     return GearPair.from_config(load_config())
 
 
-COARSE = fem.FEMSettings(teeth_each_side=1, size_far_m=6e-4, size_flank_m=6e-5, size_crack_m=4e-5,
+COARSE = FEMSettings(teeth_each_side=1, size_far_m=6e-4, size_flank_m=6e-5, size_crack_m=4e-5,
                          size_crack_tip_m=1e-5, crack_face_friction=0.0, path_samples=8, mouth_samples=11,
                          mouth_window_m=5e-4, contact_iterations=50)
 
 
 def test_fillet_meets_the_involute_and_the_root_circle(gears):
     profile = mesh_geometry(gears).pinion
-    pts = fem.fillet_points(profile, gears, 50)
+    pts = fillet_points(profile, gears, 50)
     foot, top = pts[:, 0], pts[:, -1]
     assert np.hypot(*foot) == pytest.approx(profile.root_radius_m, rel=1e-12)
     assert math.atan2(foot[0], foot[1]) == pytest.approx(profile.root_half_angle_rad, rel=1e-12)
@@ -119,7 +122,7 @@ def test_fillet_meets_the_involute_and_the_root_circle(gears):
 
 @pytest.fixture(scope="module")
 def two_depths(gears):
-    return {q: fem.crack_compliance(gears, q, math.radians(45.0), 0.01, 40.0, COARSE) for q in (0.5e-3, 1.1e-3)}
+    return {q: crack_compliance(gears, q, math.radians(45.0), 0.01, 40.0, COARSE) for q in (0.5e-3, 1.1e-3)}
 
 
 def test_added_compliance_is_positive_and_grows_with_depth(gears, two_depths):
@@ -139,7 +142,7 @@ def frictions(gears, two_depths):
     """dC(s) [m/N] at q = 1.1 mm for mu = 0 (the fixture above), 0.3, 1 and stuck faces."""
     dc = {0.0: two_depths[1.1e-3]["added_compliance_m_per_N"].to_numpy()}
     for mu in (0.3, 1.0, "stuck"):
-        dc[mu] = fem.crack_compliance(gears, 1.1e-3, math.radians(45.0), 0.01, 40.0,
+        dc[mu] = crack_compliance(gears, 1.1e-3, math.radians(45.0), 0.01, 40.0,
                                       replace(COARSE, crack_face_friction=mu))["added_compliance_m_per_N"].to_numpy()
     return dc
 
@@ -152,7 +155,7 @@ def test_friction_matters_at_the_mouth_not_near_the_tip(gears, two_depths, frict
     assert np.all(frictions[1.0][just_above] < 0.7 * frictions[0.0][just_above])
     # more friction, less slip, less compliance, at every s. Floor 1e-6 of C(s, 0): the contact
     # sets are decided to relative floors, and stuck faces may leave a pair at the edge of a
-    # contact zone slipping (fem.stuck_contact_forces); measured: stuck exceeds mu = 1 by 6e-8
+    # contact zone slipping (stuck_contact_forces); measured: stuck exceeds mu = 1 by 6e-8
     # of C(s, 0) 0.2 mm below the mouth, while the orderings hold by 1e-3 to 0.2 of C(s, 0)
     # above it. Stuck faces hold the flap: dC at the mouth falls to a small part of mu = 1's.
     floor = 1e-6 * healthy
@@ -178,11 +181,11 @@ def test_added_compliance_converges_with_the_mesh(gears):
     # tooth's compliance). Measured: 0.64 % at most (at 2.0 mm, towards that minimum), 0.24 %
     # or less below 1.5 mm and beyond 2.6 mm; the default against x 2/3 (83k DOFs): 0.37 %.
     config = load_config()
-    default = fem.FEMSettings.from_config(config)
+    default = FEMSettings.from_config(config)
     geo = mesh_geometry(gears)
     above_mouth_mm = np.array([0.0, 0.05, 0.1, 0.15, 0.2, 0.27, 0.35, 0.5, 1.0, 1.5, 2.0, 2.3, 2.6, 3.0, 3.5])
     s = np.append(geo.pitch_point_m + above_mouth_mm * 1e-3, geo.path_end_m)
-    dc = {f: fem.crack_compliance(gears, 1.1e-3, math.radians(45.0), 0.01, 40.0, default.scaled(f), path_m=s)
+    dc = {f: crack_compliance(gears, 1.1e-3, math.radians(45.0), 0.01, 40.0, default.scaled(f), path_m=s)
           ["added_compliance_m_per_N"].to_numpy() for f in (1.5, 1.25, 1.0)}
     assert np.all(np.abs(dc[1.25] - dc[1.0]) < 0.01 * dc[1.0])
     # and the change shrinks as the mesh refines (the agreement is convergence, not chance)
@@ -191,30 +194,30 @@ def test_added_compliance_converges_with_the_mesh(gears):
 
 def test_bad_crack_is_refused_before_meshing(gears):
     with pytest.raises(ParameterError, match="crack_depth_m"):
-        fem.crack_compliance(gears, 5e-3, math.radians(45.0), 0.01, 40.0, COARSE)
+        crack_compliance(gears, 5e-3, math.radians(45.0), 0.01, 40.0, COARSE)
     with pytest.raises(ParameterError, match="crack_angle_rad"):
-        fem.crack_compliance(gears, 1e-3, math.radians(95.0), 0.01, 40.0, COARSE)
+        crack_compliance(gears, 1e-3, math.radians(95.0), 0.01, 40.0, COARSE)
     with pytest.raises(ParameterError, match="bore_radius_pinion_m"):
-        fem.crack_compliance(gears, 1e-3, math.radians(45.0), 0.03, 40.0, COARSE)
+        crack_compliance(gears, 1e-3, math.radians(45.0), 0.03, 40.0, COARSE)
 
 
 def test_meshing_and_contact_failures_name_their_stage():
     def broken(geo):
         return geo.addPlaneSurface([geo.addCurveLoop([geo.addLine(1, 2)])]), {}, None
-    with pytest.raises(fem.FEMError, match="meshing"):
-        fem.mesh_with_slit(broken, 1e-3, [])
+    with pytest.raises(FEMError, match="meshing"):
+        mesh_with_slit(broken, 1e-3, [])
     # a two-pair problem whose friction bound needs more than one fixed-point step
     W = np.array([[2.0, 0.0, 1.0, 0.5], [0.0, 2.0, 0.5, 1.0], [1.0, 0.5, 2.0, 0.0], [0.5, 1.0, 0.0, 2.0]])
     g0 = np.array([-1.0, -0.5, 2.0, -1.0])
-    with pytest.raises(fem.FEMError, match="contact"):
-        fem.contact_forces(W, g0, 0.3, 1)
+    with pytest.raises(FEMError, match="contact"):
+        contact_forces(W, g0, 0.3, 1)
 
 
 def test_pem_against_fem_for_the_deepest_crack(gears, two_depths):
     # The numbers of the README's table (default mesh: FE 10.4 %, 0.27 mm above the pitch point;
     # PEM 8.74 % at the end of the path); this coarse mesh, sampled every 0.1 mm at the mouth,
     # gives 10.0 % at 0.30 mm.
-    summary, curves = fem.pem_fem_comparison(load_config(), {1.1e-3: two_depths[1.1e-3]})
+    summary, curves = pem_fem_comparison(load_config(), {1.1e-3: two_depths[1.1e-3]})
     rows = summary.set_index("model")
     path_end = (mesh_geometry(gears).path_end_m - mesh_geometry(gears).pitch_point_m) * 1e3
     assert rows.loc["pem:half_thickness", "max_pair_drop_pct"] == pytest.approx(8.74, abs=0.05)
@@ -224,21 +227,3 @@ def test_pem_against_fem_for_the_deepest_crack(gears, two_depths):
     # single contact there: the mesh stiffness drops nearly as much as the pair's
     assert rows.loc["fem", "max_mesh_drop_pct"] == pytest.approx(rows.loc["fem", "max_pair_drop_pct"], rel=0.05)
     assert set(curves["model"]) == {"pem:half_thickness", "pem:crack_tip", "fem"}
-
-
-
-def test_fem_stiffness_table_records_its_method_and_refuses_a_bad_crack(tmp_path):
-    from gearlib.core.io import read_metadata
-    from gearlib.physics.mesh_stiffness import write_stiffness_table
-
-    coarse = tmp_path / "coarse.yaml"
-    coarse.write_text("fem: {size_far_m: 6.0e-4, size_flank_m: 6.0e-5, size_crack_m: 4.0e-5, "
-                      "size_crack_tip_m: 1.0e-5, path_samples: 8, mouth_samples: 6}\n")
-    healthy = pd.read_parquet(write_stiffness_table(tmp_path / "k0.parquet", 0.0, coarse, method="pem"))
-    out = write_stiffness_table(tmp_path / "k.parquet", 1.1e-3, coarse, method="fem")
-    assert read_metadata(out)["stiffness_method"] == "fem"
-    k, k0 = pd.read_parquet(out)["mesh_stiffness_N_per_m"], healthy["mesh_stiffness_N_per_m"]
-    assert np.all(k <= k0 * (1 + 1e-12)) and k.min() < 0.95 * k0.min()
-    with pytest.raises(ParameterError, match="crack_depth_m"):
-        write_stiffness_table(tmp_path / "bad.parquet", 3e-3, coarse, method="fem")
-    assert not (tmp_path / "bad.parquet").exists()

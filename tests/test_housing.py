@@ -3,10 +3,10 @@
 import numpy as np
 import pytest
 
-from gearlib.signals import housing
-from gearlib.physics.mesh_stiffness import stiffness_table_from_config
+from gearlib.sensors import housing
+from gearlib.physics.stiffness_table import stiffness_table_from_config
 from gearlib.core.parameters import ParameterError, System, load_config, variant_config
-from gearlib.signals.sensor import HousingPath, Resonance, sensor_config
+from gearlib.sensors.path import HousingPath, Resonance, sensor_config
 from gearlib.dynamics.simulate import OVERSAMPLE, simulate
 
 FS = 20_000.0

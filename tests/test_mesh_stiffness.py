@@ -1,18 +1,14 @@
 """Potential-energy mesh stiffness: each term against an independent reference, then the table."""
 
 import math
-import subprocess
-import sys
 from dataclasses import replace
 
 import numpy as np
-import pandas as pd
 import pytest
 from scipy.integrate import quad
 
 from gearlib.physics import mesh_stiffness as ms
 from gearlib.physics.geometry import mesh_geometry
-from gearlib.core.io import read_metadata, read_units
 from gearlib.core.parameters import GearPair, ParameterError, load_config
 
 GEARS = GearPair.from_config(load_config())
@@ -207,25 +203,3 @@ def test_bad_input_is_refused_before_work():
         replace(MODEL, quadrature_nodes=1)
     with pytest.raises(ParameterError, match="g_reading"):
         replace(MODEL, g_reading="tip")
-
-
-def test_write_stiffness_table(tmp_path):
-    path = ms.write_stiffness_table(tmp_path / "k.parquet", 0.7e-3)
-    df = pd.read_parquet(path)
-    pd.testing.assert_frame_equal(df, ms.stiffness_table_from_config(load_config(), 0.7e-3))
-    meta = read_metadata(path)
-    assert meta["gear_pair"]["tooth_width_m"] == meta["tooth_width_m"] == L
-    assert meta["crack_depth_m"] == 0.7e-3 and meta["crack_angle_deg"] == pytest.approx(45.0)
-    assert meta["gearlib_version"] and meta["stiffness_model"]["g_reading"] == "half_thickness"
-    assert read_units(path)["mesh_stiffness_N_per_m"] == "N/m"
-    again = ms.write_stiffness_table(tmp_path / "k2.parquet", 0.7e-3)
-    assert path.read_bytes() == again.read_bytes()
-
-
-def test_cli_refuses_a_crack_through_the_tooth_and_writes_nothing(tmp_path):
-    out = tmp_path / "k.parquet"
-    run = subprocess.run([sys.executable, "-m", "gearlib.cli", "stiffness", "--crack-depth", "2.0", "--out", str(out)],
-                         capture_output=True, text=True)
-    assert run.returncode == 2
-    assert "--crack-depth 2 mm is outside [0, " in run.stderr
-    assert not out.exists() and not list(tmp_path.iterdir())

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from gearlib.signals.features import compute_features
-from gearlib.physics.mesh_stiffness import stiffness_table_from_config
+from gearlib.physics.stiffness_table import stiffness_table_from_config
 from gearlib.core.parameters import System, load_config
 from gearlib.dynamics.simulate import simulate
 from gearlib.report.table3 import PAPER_TABLE3, TABLE3_INDICES, table3, table3_trends

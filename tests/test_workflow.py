@@ -77,7 +77,7 @@ def test_dataset_is_complete_and_finite(run, test_config):
               * len(grid["speed_rpm"]) * test_config["specimens"]["count"])
     features = pd.read_parquet(run / "data/dataset/features.parquet")
     from gearlib.core.parameters import variant_config
-    from gearlib.signals.sensor import sensor_config
+    from gearlib.sensors.path import sensor_config
 
     # 8 channels, and acc_housing where the variant's sensor path has the housing
     channels = [8 + bool(sensor_config(variant_config(test_config, v)).housing) for v in test_config["variants"]]

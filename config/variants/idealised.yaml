@@ -7,7 +7,7 @@ errors:
   model: ideal                     # pinion tooth profile offsets only, one per tooth (gearlib.physics.gear_errors)
   tooth_error_std_m: 1.0e-8        # std of each pinion tooth's offset [m]: 10 nm, a hundred times below
                                    # real errors (gearlib.dynamics.variation says why this value)
-# The path to the sensor (gearlib.signals.sensor): none; the signals are the model's own, at the nominal speed.
+# The path to the sensor (gearlib.sensors.path): none; the signals are the model's own, at the nominal speed.
 sensor:
   tachometer: false
   housing: null

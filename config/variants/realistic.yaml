@@ -12,7 +12,7 @@ errors:
                                    # F_pT = 17 / 20 um, f_HaT = 4.7 / 4.7 um, f_faT = 6.0 / 6.0 um,
                                    # F_aT = 7.5 / 7.5 um and F_rT = 15 / 18 um (pinion / gear)
   tolerance_sigmas: 3.0            # each tolerance at 3 standard deviations: 99.73 % of the drawn deviations within
-# The path to the sensor (gearlib.signals.sensor): a tacho, a housing accelerometer, a 16-bit converter.
+# The path to the sensor (gearlib.sensors.path): a tacho, a housing accelerometer, a 16-bit converter.
 sensor:
   tachometer: true                 # tacho channel, one pulse per pinion revolution; windows and TSA follow it
   housing:                         # acc_housing: an accelerometer on the pinion shaft's bearing housing

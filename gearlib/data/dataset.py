@@ -247,8 +247,8 @@ def _noisy_windows(signals: pd.DataFrame, run: dict[str, Any], config: dict[str,
     """Each noise level's, channel's and window's noisy window of a run (see :func:`run_tables`):
     ``(snr_db, channel, window index, start sample, window, its tacho pulse times or None)``."""
     from gearlib.signals.adc import quantise
-    from gearlib.signals.sensor import sensor_config
-    from gearlib.signals.tachometer import pulse_times_s
+    from gearlib.sensors.path import sensor_config
+    from gearlib.signals.tacho_pulses import pulse_times_s
 
     feat_cfg = config["features"]
     dtype = np.dtype(config["dataset"]["window_dtype"])
@@ -1055,7 +1055,7 @@ def dataset_card(features: pd.DataFrame, windows: pd.DataFrame, runs: pd.DataFra
     ``features``, ``windows`` and ``runs`` files; ``findings`` is :func:`benchmark_findings`.
     """
     from gearlib.signals.features import FEATURE_NAMES, FEATURE_UNITS
-    from gearlib.signals.sensor import describe, sensor_config
+    from gearlib.sensors.path import describe, sensor_config
 
     ds, grid, feat, spec = config["dataset"], config["grid"], config["features"], config["specimens"]
     variants = config["variant_sections"]
@@ -1276,7 +1276,7 @@ def _simulated(simulation_config: dict[str, Any], stiffness_table: pd.DataFrame,
     """Simulate ``runs`` (T_p, speed, specimen) and write each signals file: yields ``(run id, path)``."""
     from gearlib.dynamics.simulate import SimulationDiverged
     from gearlib.dynamics.variation import simulate_runs
-    from gearlib.signals.sensor import sensor_config
+    from gearlib.sensors.path import sensor_config
 
     f, fs = simulation_config["features"], simulation_config["simulation"]["fs_hz"]
     tacho = sensor_config(simulation_config).tachometer

@@ -2,8 +2,8 @@
 
 :func:`simulate` integrates the model of :mod:`gearlib.dynamics.model` from rest in static equilibrium
 and returns the chosen channels, sampled at ``fs_hz`` after a discarded transient.
-:func:`write_simulation` does the same from the configuration and writes a Parquet file
-(CLI ``gearlib simulate``).
+:func:`gearlib.dynamics.signal_file.write_simulation` does the same from the configuration and
+writes a Parquet file (CLI ``gearlib simulate``).
 
 The step
     Explicit RK4 is stable for a step dt only if lambda dt lies in its stability region for
@@ -50,12 +50,13 @@ import math
 import numpy as np
 import pandas as pd
 
+from gearlib.core.channels import DEFAULT_CHANNELS
+from gearlib.core.parameters import ParameterError, System, check_range
 from gearlib.dynamics import _kernels
 from gearlib.dynamics.model import DOF_NAMES, GROUNDS, Model, build_model
-from gearlib.core.channels import DEFAULT_CHANNELS, channel_unit
-from gearlib.core.parameters import ParameterError, System, check_range, load_config, load_torque_Nm
-from gearlib.signals.sensor import SensorPath, sensor_config
-from gearlib.signals.tachometer import TACHO_DOF, shaft_angle_rad, tacho_voltage
+from gearlib.sensors.housing import bearing_force_N, check_resonances, housing_acceleration
+from gearlib.sensors.path import SensorPath
+from gearlib.sensors.tachometer import TACHO_DOF, shaft_angle_rad, tacho_voltage
 
 _KINDS = {"disp": _kernels.DISP, "vel": _kernels.VEL, "acc": _kernels.ACC}
 ALL_CHANNELS = tuple(f"{k}_{d}" for k in _KINDS for d in DOF_NAMES) + ("dte", "mesh_force")
@@ -130,7 +131,8 @@ def stable_step_s(model: Model) -> float:
     return float(min(_rk4_ray_limit(v / abs(v)) / abs(v) for v in lam))
 
 
-def _check_operating_point(input_torque_Nm, speed_rpm, duration_s, fs_hz, transient_s, step_safety):
+def check_operating_point(input_torque_Nm, speed_rpm, duration_s, fs_hz, transient_s, step_safety):
+    """Refuse an operating point or sampling out of range (`ParameterError`), before any work."""
     check_range("input_torque_Nm", input_torque_Nm, -1e5, 1e5, unit="N·m")
     check_range("speed_rpm", speed_rpm, 0.0, 1e5, low_open=True, unit="rpm")
     check_range("duration_s", duration_s, 0.0, 1e4, low_open=True, unit="s")
@@ -308,17 +310,17 @@ def simulate(
         Low-pass filter before sampling at fs (module doc); False gives instantaneous samples.
     table_revolutions : int
         Pinion revolutions the stiffness and static error tables span (their common period).
-    sensor : gearlib.signals.sensor.SensorPath, optional
+    sensor : gearlib.sensors.path.SensorPath, optional
         With a ``housing`` path: an ``acc_housing`` column [m/s^2], the housing acceleration
-        the bearing forces drive (:mod:`gearlib.signals.housing`; needs ``anti_alias``, as it runs on
+        the bearing forces drive (:mod:`gearlib.sensors.housing`; needs ``anti_alias``, as it runs on
         the internal grid ahead of the filter, and a transient in which the housing's modes
         settle). With ``tachometer``: a ``tacho`` column [V] from the pinion shaft's actual
-        angle (:mod:`gearlib.signals.tachometer`). Default: neither.
+        angle (:mod:`gearlib.sensors.tachometer`). Default: neither.
 
     Returns
     -------
     DataFrame
-        ``time_s`` [s] and one column per channel (SI units, :func:`channel_unit`), then the
+        ``time_s`` [s] and one column per channel (SI units, :func:`gearlib.core.channels.channel_unit`), then the
         sensor channels, if any. The step
         used is in ``df.attrs["dt_s"]``, the filter's -6 dB frequency [Hz] in
         ``df.attrs["anti_alias_cutoff_hz"]``.
@@ -332,13 +334,11 @@ def simulate(
     """
     if not isinstance(system, System):
         raise ParameterError(f"system must be a gearlib.core.parameters.System, got {type(system).__name__}")
-    _check_operating_point(input_torque_Nm, speed_rpm, duration_s, fs_hz, transient_s, step_safety)
+    check_operating_point(input_torque_Nm, speed_rpm, duration_s, fs_hz, transient_s, step_safety)
     _check_tables(stiffness_N_per_m, static_error_m)
     _channel_codes(channels)
     sensor = SensorPath() if sensor is None else sensor
     if sensor.housing:
-        from gearlib.signals.housing import check_resonances
-
         if not anti_alias:
             raise ParameterError("anti_alias = False: the housing path (sensor.housing) runs on the internal grid "
                                  "ahead of the anti-alias filter; allowed: True")
@@ -398,7 +398,7 @@ def _filtered_run(model: Model, dt: float, decim: int, skip: int, n_out: int, ch
                   progress: bool, housing=None) -> np.ndarray:
     """Integrate at OVERSAMPLE fs, low-pass filter and keep output samples skip .. skip + n_out.
 
-    With a ``housing`` path (gearlib.signals.sensor.HousingPath) a last column, the housing
+    With a ``housing`` path (gearlib.sensors.path.HousingPath) a last column, the housing
     acceleration, is added: computed on the internal grid from t = 0 (the housing starts at
     rest with the machine) and then filtered like the others.
     """
@@ -410,8 +410,6 @@ def _filtered_run(model: Model, dt: float, decim: int, skip: int, n_out: int, ch
     raw, _ = integrate(model, model.static_state(), dt, decim, (skip - lead) * r,
                        (lead + n_out + pad) * r, recorded, progress, average=True)
     if housing:
-        from gearlib.signals.housing import bearing_force_N, housing_acceleration
-
         nc, nb = len(channels), len(GROUNDS)
         # the configured bearings' forces only (GROUNDS are y1, y3, y4, y6: station i is y<i>)
         on = np.array([int(g[1:]) in housing.bearings for g in GROUNDS], dtype=float)
@@ -423,91 +421,3 @@ def _filtered_run(model: Model, dt: float, decim: int, skip: int, n_out: int, ch
     raw = np.pad(raw[max(lead - pad, 0) * r:], ((max(pad - lead, 0) * r, 0), (0, 0)), mode="edge")
     # raw row j is internal sample (skip - pad) r + j; the filter delays by pad r samples
     return upfirdn(anti_alias_filter(), raw, up=1, down=r, axis=0)[2 * pad:2 * pad + n_out]
-
-
-def write_simulation(
-    path,
-    crack_depth_m: float,
-    input_torque_Nm: float,
-    speed_rpm: float,
-    duration_s: float,
-    fs_hz: float | None = None,
-    config_path=None,
-    progress: bool = True,
-):
-    """Simulate one operating point from the configuration and write it to Parquet.
-
-    Parameters
-    ----------
-    path : str or Path
-        Output file (written atomically).
-    crack_depth_m : float
-        Crack depth q [m] (mesh stiffness from :func:`gearlib.physics.mesh_stiffness.stiffness_table_from_config`).
-    input_torque_Nm, speed_rpm, duration_s : float
-        T_p [N·m], pinion speed [rpm], recorded duration after the transient [s].
-    fs_hz : float, optional
-        Output sampling rate [Hz]; default ``simulation.fs_hz`` of the configuration.
-    config_path : str or Path, optional
-        YAML laid over the defaults.
-    progress : bool
-        Show a progress bar.
-
-    Returns
-    -------
-    Path
-        The written file. Its metadata hold the operating point, the step, the gear teeth, the
-        full merged configuration and the gearlib version.
-    """
-    from gearlib.core.io import write_parquet
-    from gearlib.physics.mesh_stiffness import stiffness_table_from_config
-
-    config = load_config(config_path)
-    system = System.from_config(config)
-    sim = config["simulation"]
-    fs = float(sim["fs_hz"] if fs_hz is None else fs_hz)
-    transient = float(sim["transient_s"])
-    safety = float(sim["step_safety"])
-    # the operating point is checked before the stiffness table is computed
-    _check_operating_point(input_torque_Nm, speed_rpm, duration_s, fs, transient, safety)
-    table = stiffness_table_from_config(config, crack_depth_m)
-    df = simulate(system, table["mesh_stiffness_N_per_m"].to_numpy(), input_torque_Nm, speed_rpm,
-                  duration_s, fs, transient, step_safety=safety, progress=progress, sensor=sensor_config(config))
-    metadata = signal_metadata(df, system, config, crack_depth_m, input_torque_Nm, speed_rpm, fs, transient,
-                               duration_s)
-    units = {c: channel_unit(c) for c in df.columns}
-    return write_parquet(df, path, metadata=metadata, units=units)
-
-
-def signal_metadata(df: pd.DataFrame, system: System, config: dict, crack_depth_m: float,
-                    input_torque_Nm: float, speed_rpm: float, fs_hz: float, transient_s: float,
-                    duration_s: float) -> dict:
-    """The metadata of a signal file: operating point, sampling, step and the full configuration.
-
-    Parameters
-    ----------
-    df : DataFrame
-        :func:`simulate` output (its ``attrs`` give the step and the anti-alias frequency).
-    system : System
-        The parameters simulated (the gear teeth and the ratio come from it).
-    config : dict
-        The merged configuration, recorded whole.
-    crack_depth_m, input_torque_Nm, speed_rpm, fs_hz, transient_s, duration_s : float
-        q [m], T_p [N·m], pinion speed [rpm], sampling rate [Hz], discarded start [s] and
-        recorded duration [s] of the run.
-    """
-    return {
-        "crack_depth_m": float(crack_depth_m),
-        "input_torque_Nm": float(input_torque_Nm),
-        "load_torque_Nm": load_torque_Nm(float(input_torque_Nm), system.gears),
-        "speed_rpm": float(speed_rpm),
-        "fs_hz": float(fs_hz),
-        "teeth_pinion": system.gears.teeth_pinion,
-        "teeth_gear": system.gears.teeth_gear,
-        "transient_s": float(transient_s),
-        "duration_s": float(duration_s),
-        "dt_s": df.attrs["dt_s"],
-        "anti_alias_cutoff_hz": df.attrs["anti_alias_cutoff_hz"],
-        "channels": list(df.columns[1:]),
-        "stiffness_method": config["stiffness"].get("method", "pem"),
-        "config": config,
-    }

@@ -65,9 +65,12 @@ from typing import Any
 
 import numpy as np
 
-from gearlib.physics.gear_errors import PairErrors, draw_errors, mesh_excitation
 from gearlib.core.parameters import GearPair, ParameterError, Shaft, System, check_range
 from gearlib.core.seeds import BASELINE_KEY, ERRORS_PART, SHAFT_PART, TORQUE_STREAM, run_seed, specimen_seed
+from gearlib.dynamics.signal_file import signal_metadata
+from gearlib.dynamics.simulate import simulate
+from gearlib.physics.gear_errors import PairErrors, draw_errors, mesh_excitation
+from gearlib.sensors.path import sensor_config
 
 
 @dataclass(frozen=True)
@@ -244,9 +247,6 @@ def simulate_specimen(
     gearlib.dynamics.simulate.SimulationDiverged
         If the integration blows up.
     """
-    from gearlib.signals.sensor import sensor_config
-    from gearlib.dynamics.simulate import signal_metadata, simulate
-
     drawn = specimen_of(config, specimen)
     if baseline and crack_depth_mm != 0.0:
         raise ParameterError(f"a baseline record is healthy: crack_depth_mm = {crack_depth_mm!r} must be 0")

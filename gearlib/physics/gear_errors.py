@@ -88,6 +88,7 @@ from typing import Any
 import numpy as np
 
 from gearlib.core.parameters import GearPair, ParameterError, check_integer, check_range
+from gearlib.physics.geometry import mesh_geometry
 
 ERROR_MODELS = ("ideal", "iso1328")
 """``ideal``: one profile offset per pinion tooth (the idealised gears); ``iso1328``: both gears
@@ -353,8 +354,6 @@ def mesh_excitation(errors: PairErrors, stiffness_table, gears: GearPair) -> Mes
     MeshExcitation
         Over :meth:`PairErrors.period_revolutions` pinion revolutions.
     """
-    from gearlib.physics.geometry import mesh_geometry
-
     z1, z2 = gears.teeth_pinion, gears.teeth_gear
     if errors.pinion.teeth != z1 or errors.gear.teeth != z2:
         raise ParameterError(f"errors of {errors.pinion.teeth} and {errors.gear.teeth} teeth do not fit "
@@ -418,8 +417,6 @@ def runout_modulation(system, errors: PairErrors, input_torque_Nm: float, speed_
         ``force_N`` (|F_dyn| [N], the mesh force's line at that order), ``modulation`` (m [-])
         and ``sideband_ratio`` (m / 2 [-]).
     """
-    from gearlib.physics.geometry import mesh_geometry
-
     geo = mesh_geometry(system.gears)
     r1, r2 = geo.pinion.base_radius_m, geo.gear.base_radius_m
     inertia = system.inertia_kg_m2

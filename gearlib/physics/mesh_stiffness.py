@@ -39,8 +39,7 @@ contact).
 from __future__ import annotations
 
 import math
-from dataclasses import asdict, dataclass, replace
-from pathlib import Path
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
@@ -49,7 +48,6 @@ from scipy.optimize import brentq
 
 from gearlib.physics.crack import G_READINGS, PitchCrack, pitch_crack, section_properties
 from gearlib.physics.geometry import MeshGeometry, ToothProfile, mesh_geometry
-from gearlib.core.io import write_parquet
 from gearlib.core.parameters import GearPair, ParameterError, check_integer, check_range, load_config
 
 # Sainsot, Velex and Duverger (2004), Table 1: X*(h_f, theta_f) = A/theta_f^2 + B h_f^2
@@ -345,7 +343,7 @@ def mesh_stiffness_revolution(
         Bore radii, quadrature and g reading (default: from the configuration).
     added_compliance : callable, optional
         dC(s) [m/N] of the crack at path positions s [m] (the finite-element crack model,
-        `gearlib.physics.fem`): the cracked pair is then 1 / (1/k_healthy(s) + dC(s)) instead of the
+        `gearlib.physics.fem.crack`): the cracked pair is then 1 / (1/k_healthy(s) + dC(s)) instead of the
         potential-energy crack.
 
     Returns
@@ -409,107 +407,6 @@ def mesh_stiffness_revolution(
         "pair_2_N_per_m": pair_2,
         "cracked_tooth_in_contact": (tooth_new == 0) | ((tooth_old == 0) & old_in_contact),
     })
-
-
-STIFFNESS_UNITS = {
-    "pinion_angle_rad": "rad",
-    "mesh_stiffness_N_per_m": "N/m",
-    "pair_1_N_per_m": "N/m",
-    "pair_2_N_per_m": "N/m",
-    "cracked_tooth_in_contact": "1",
-}
-
-
-STIFFNESS_METHODS = ("pem", "fem")
-
-
-def stiffness_method(config: dict[str, Any]) -> str:
-    """The configured crack model, ``stiffness.method`` (``"pem"`` or ``"fem"``)."""
-    method = config["stiffness"].get("method", "pem")
-    if method not in STIFFNESS_METHODS:
-        raise ParameterError(f"stiffness.method = {method!r} must be one of {STIFFNESS_METHODS}")
-    return method
-
-
-def _from_config(config: dict[str, Any], crack_depth_m: float, added_compliance=None):
-    gears = GearPair.from_config(config)
-    model = StiffnessModel.from_config(config)
-    angle = math.radians(check_range("crack.angle_deg", config["crack"]["angle_deg"], 0.0, 90.0, low_open=True, unit="deg"))
-    df = mesh_stiffness_revolution(
-        gears, crack_depth_m, angle, config["stiffness"]["positions_per_revolution"], model=model,
-        added_compliance=added_compliance,
-    )
-    return df, gears, model, angle
-
-
-def stiffness_table_from_config(config: dict[str, Any], crack_depth_m: float, added_compliance=None) -> pd.DataFrame:
-    """`mesh_stiffness_revolution` with every setting taken from a configuration.
-
-    Parameters
-    ----------
-    config : dict
-        A merged configuration (`gearlib.core.parameters.load_config`).
-    crack_depth_m : float
-        Crack depth q [m].
-    added_compliance : callable, optional
-        The finite-element dC(s) [m/N] (``stiffness.method: fem``; `gearlib.physics.fem`).
-    """
-    return _from_config(config, crack_depth_m, added_compliance)[0]
-
-
-def write_stiffness_table(path: str | Path, crack_depth_m: float, config_path: str | Path | None = None,
-                          method: str | None = None) -> Path:
-    """Write one revolution of mesh stiffness to a Parquet file (CLI ``gearlib stiffness``).
-
-    The file's metadata holds the gear parameters used (``gear_pair``, SI, with
-    ``tooth_width_m``), the crack model ``stiffness_method`` (``pem`` or ``fem``: the healthy
-    pair plus the finite-element dC of `gearlib.physics.fem`), the stiffness-model settings,
-    ``crack_depth_m``, ``crack_angle_deg``,
-    the contact ratio and the healthy mean mesh stiffness; `gearlib.core.io` adds the version.
-    Bad input raises `ParameterError` before anything is written.
-
-    Parameters
-    ----------
-    path : str or Path
-        Output file.
-    crack_depth_m : float
-        Crack depth q [m].
-    config_path : str or Path, optional
-        YAML laid over the default configuration.
-    method : {"pem", "fem"}, optional
-        Crack model; default ``stiffness.method`` of the configuration.
-
-    Returns
-    -------
-    Path
-    """
-    config = load_config(config_path)
-    if method is not None:
-        config["stiffness"]["method"] = method
-    method = stiffness_method(config)
-    added = None
-    if method == "fem" and crack_depth_m > 0.0:
-        from gearlib.physics.fem import added_compliance_from_config, added_compliance_interpolant
-
-        pitch_crack(mesh_geometry(GearPair.from_config(config)).pinion, crack_depth_m,
-                    math.radians(config["crack"]["angle_deg"]), config["crack"]["g_reading"])
-        added = added_compliance_interpolant(added_compliance_from_config(config, crack_depth_m)[0])
-    df, gears, model, angle = _from_config(config, crack_depth_m, added)
-    geo = mesh_geometry(gears)
-    metadata = {
-        "stiffness_method": method,
-        "gear_pair": asdict(gears),
-        "stiffness_model": asdict(model),
-        "crack_depth_m": float(crack_depth_m),
-        "crack_angle_deg": math.degrees(angle),
-        "teeth_pinion": gears.teeth_pinion,
-        "teeth_gear": gears.teeth_gear,
-        "tooth_width_m": gears.tooth_width_m,
-        "positions_per_revolution": int(len(df)),
-        "contact_ratio": geo.contact_ratio,
-        "healthy_mean_mesh_stiffness_N_per_m": mean_mesh_stiffness_N_per_m(gears, model),
-    }
-    return write_parquet(df, path, metadata=metadata, units=STIFFNESS_UNITS)
 
 
 # ISO 6336-1:2019, method B, eq. (40): coefficients C1..C9 of q' [mm um / N]

@@ -1,1 +1,1 @@
-"""From the response to the features: the sensor path (tachometer, housing, ADC), spectra, TSA, condition indicators and dimensionless indices."""
+"""From the recorded response to the features: tacho pulse times, the ADC, spectra, TSA, condition indicators and dimensionless indices."""

@@ -41,6 +41,7 @@ from gearlib.signals.spectrum import (
     shaft_frequency_hz,
     sideband_energy_ratio,
 )
+from gearlib.signals import tacho_pulses
 
 #: Unit of every feature: "1" dimensionless, "[x]" the unit of the input signal (m/s^2 for the
 #: ``acc_*`` channels, m for ``dte``, N for ``mesh_force``), "[x]^2" its square.
@@ -368,9 +369,7 @@ def features_report(path: str | Path, channel: str | None = None, as_json: bool 
         channels = [channel]
     pulses = None
     if "tacho" in df.columns:
-        from gearlib.signals.tachometer import pulse_times_s
-
-        pulses = pulse_times_s(df["tacho"].to_numpy(), meta["fs_hz"])
+        pulses = tacho_pulses.pulse_times_s(df["tacho"].to_numpy(), meta["fs_hz"])
     table = {
         ch: compute_features(df[ch].to_numpy(), meta["fs_hz"], meta["speed_rpm"],
                              meta["teeth_pinion"], meta["teeth_gear"], pulse_times_s=pulses)

@@ -6,9 +6,9 @@ from snakemake.utils import Paramspace
 
 from gearlib.data.dataset import recorded_duration_s, window_starts
 from gearlib.core.channels import DEFAULT_CHANNELS
-from gearlib.signals.housing import check_resonances
+from gearlib.sensors.housing import check_resonances
 from gearlib.core.parameters import ParameterError, variant_config
-from gearlib.signals.sensor import sensor_config
+from gearlib.sensors.path import sensor_config
 
 
 def grid_table(config):
@@ -40,7 +40,7 @@ def check_record(config, tachometer=False):
 
 
 def check_sensor(config):
-    """A variant's sensor path against its simulation (gearlib.signals.sensor; ParameterError names the keys)."""
+    """A variant's sensor path against its simulation (gearlib.sensors.path; ParameterError names the keys)."""
     sensor = sensor_config(config)
     if sensor.housing:
         check_resonances(sensor.housing.resonances, config["simulation"]["fs_hz"], config["simulation"]["transient_s"])

@@ -41,7 +41,7 @@ properties:
         then: {required: [grade, tolerance_sigmas]}
 
   sensor:
-    description: "the path to the sensor (gearlib.signals.sensor); all off by default"
+    description: "the path to the sensor (gearlib.sensors.path); all off by default"
     type: object
     default: {}
     additionalProperties: false

@@ -5,7 +5,7 @@ import time
 
 sys.stderr = open(snakemake.log[0], "w", buffering=1)
 
-from gearlib.physics.fem import ADDED_COMPLIANCE_UNITS, added_compliance_from_config
+from gearlib.physics.fem.crack import ADDED_COMPLIANCE_UNITS, added_compliance_from_config
 from gearlib.core.io import write_parquet
 
 crack_depth_m = float(snakemake.wildcards.q) * 1e-3

@@ -6,7 +6,7 @@ sys.stderr = open(snakemake.log[0], "w", buffering=1)
 
 import pandas as pd
 
-from gearlib.physics.fem import pem_fem_comparison
+from gearlib.physics.fem.comparison import pem_fem_comparison
 from gearlib.core.io import read_metadata, write_parquet
 
 tables = {read_metadata(p)["crack_depth_m"]: pd.read_parquet(p) for p in snakemake.input}

@@ -4,7 +4,7 @@ import sys
 
 sys.stderr = open(snakemake.log[0], "w", buffering=1)
 
-from gearlib.dynamics.simulate import write_simulation
+from gearlib.dynamics.signal_file import write_simulation
 
 paper = snakemake.params.paper
 path = write_simulation(

@@ -6,9 +6,9 @@ sys.stderr = open(snakemake.log[0], "w", buffering=1)
 
 import pandas as pd
 
-from gearlib.physics.fem import added_compliance_interpolant
+from gearlib.physics.fem.crack import added_compliance_interpolant
 from gearlib.core.io import write_parquet
-from gearlib.physics.mesh_stiffness import STIFFNESS_UNITS, stiffness_method, stiffness_table_from_config
+from gearlib.physics.stiffness_table import STIFFNESS_UNITS, stiffness_method, stiffness_table_from_config
 
 config = snakemake.params.config
 crack_depth_m = float(snakemake.wildcards.q) * 1e-3

@@ -33,7 +33,7 @@ from typing import Sequence
 import numpy as np
 
 from gearlib.core.parameters import ParameterError, check_range
-from gearlib.signals.sensor import Resonance
+from gearlib.sensors.path import Resonance
 
 #: Decay of a housing mode's free vibration the discarded transient must allow for: exp(-11.5),
 #: 100 dB, as much as the anti-alias filter's stop band.

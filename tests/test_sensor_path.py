@@ -3,7 +3,7 @@
 import pytest
 
 from gearlib.core.parameters import ParameterError, load_config, variant_config
-from gearlib.signals.sensor import Adc, Resonance, SensorPath, sensor_config
+from gearlib.sensors.path import Adc, Resonance, SensorPath, sensor_config
 
 
 def test_no_section_and_the_idealised_variant_are_everything_off():

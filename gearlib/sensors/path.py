@@ -5,12 +5,12 @@ measurement chain on; with all of them off the signals are today's idealised one
 
 ``tachometer`` (bool)
     A ``tacho`` channel, one pulse per pinion revolution from the pinion shaft's actual angle
-    (:mod:`gearlib.signals.tachometer`), and windows and time-synchronous averages driven by its pulse
+    (:mod:`gearlib.sensors.tachometer`), and windows and time-synchronous averages driven by its pulse
     times instead of the nominal speed (:func:`gearlib.signals.condition_indicators.tacho_synchronous_average`).
 ``housing`` (mapping or null)
     ``{bearings: [stations], resonances: [{natural_frequency_hz, damping_ratio, modal_mass_kg},
     ...]}``: an ``acc_housing`` channel, the housing acceleration that the forces of the listed
-    bearings (stations 1, 3, 4, 6) drive through one or two resonances (:mod:`gearlib.signals.housing`).
+    bearings (stations 1, 3, 4, 6) drive through one or two resonances (:mod:`gearlib.sensors.housing`).
 ``adc`` (mapping or null)
     ``{bits, range: {channel: full scale}}``: quantisation of the listed channels after the
     sensor noise, full scale +-range in the channel's unit (:mod:`gearlib.signals.adc`).
@@ -53,7 +53,7 @@ class Resonance:
 
 @dataclass(frozen=True)
 class HousingPath:
-    """The housing transfer path (:mod:`gearlib.signals.housing`).
+    """The housing transfer path (:mod:`gearlib.sensors.housing`).
 
     Attributes
     ----------
@@ -128,7 +128,7 @@ def sensor_config(config: dict[str, Any]) -> SensorPath:
     ParameterError
         A key outside its allowed range, named. (Whether the resonances lie below the Nyquist
         frequency and settle within the transient depends on the simulation:
-        :func:`gearlib.signals.housing.check_resonances`.)
+        :func:`gearlib.sensors.housing.check_resonances`.)
     """
     section = config.get("sensor") or {}
     unknown = set(section) - {"tachometer", "housing", "adc"}

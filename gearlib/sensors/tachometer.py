@@ -1,4 +1,4 @@
-"""A once-per-revolution tachometer on the pinion shaft, and its pulse times.
+"""A once-per-revolution tachometer on the pinion shaft: the probe's voltage from the shaft's actual angle.
 
 The sensor
     An optical (or eddy-current) probe looks at the pinion shaft at its drive end, station 1,
@@ -15,18 +15,12 @@ The sensor
     the pulse stands for. The channel ``tacho`` [V] is v sampled at fs (the probe's voltage at
     each sample instant, from the anti-aliased theta_1).
 
-Pulse times
-    :func:`pulse_times_s`: the instants where the sampled voltage rises through ``THRESHOLD_V``
-    = V/2, each between its two samples by linear interpolation (the edge is symmetric about
-    that level, so the interpolation's error is of third order in the sample spacing).
+Its pulse times are read from the sampled channel by :mod:`gearlib.signals.tacho_pulses`.
 """
 
 from __future__ import annotations
 
 import numpy as np
-
-from gearlib.signals.indices import as_signal
-from gearlib.core.parameters import ParameterError, check_range
 
 #: Torsional coordinate whose angle the probe reads: the pinion shaft's drive end (station 1).
 TACHO_DOF = "theta1"
@@ -37,8 +31,6 @@ MARK_WIDTH_RAD = np.deg2rad(10.0)
 #: Angular standard deviation of the probe's spot [rad]: 0.5 degree (about 0.2 mm on a 50 mm
 #: shaft), so an edge spans about 3 samples at 1500 rpm and fs = 20 kHz and is resolved.
 EDGE_SIGMA_RAD = np.deg2rad(0.5)
-#: Trigger level of the pulse-time estimate [V]: half the pulse height, the edges' midpoint.
-THRESHOLD_V = PULSE_HIGH_V / 2
 
 
 def tacho_voltage(shaft_angle_rad) -> np.ndarray:
@@ -54,34 +46,3 @@ def tacho_voltage(shaft_angle_rad) -> np.ndarray:
 def shaft_angle_rad(time_s, speed_rpm: float, theta_rad) -> np.ndarray:
     """Actual shaft angle phi = 2 pi n t / 60 + theta [rad] at simulation times ``time_s`` [s]."""
     return 2.0 * np.pi * float(speed_rpm) / 60.0 * np.asarray(time_s, dtype=float) + np.asarray(theta_rad, dtype=float)
-
-
-def pulse_times_s(tacho_V, fs_hz: float, start_time_s: float = 0.0) -> np.ndarray:
-    """Instants [s] where a sampled tacho signal rises through :data:`THRESHOLD_V`.
-
-    Parameters
-    ----------
-    tacho_V : array_like
-        The tacho channel [V], sampled uniformly.
-    fs_hz : float
-        Sampling rate [Hz].
-    start_time_s : float
-        Time of the first sample [s].
-
-    Returns
-    -------
-    ndarray
-        The rising crossings, linearly interpolated between the two samples that bracket each.
-
-    Raises
-    ------
-    ParameterError
-        If the signal holds no rising crossing.
-    """
-    v = as_signal(tacho_V, "tacho_V")
-    fs = check_range("fs_hz", fs_hz, 0.0, low_open=True, unit="Hz")
-    i = np.flatnonzero((v[:-1] < THRESHOLD_V) & (v[1:] >= THRESHOLD_V))
-    if i.size == 0:
-        raise ParameterError(f"the tacho signal never rises through {THRESHOLD_V:g} V: no pulse to time")
-    frac = (THRESHOLD_V - v[i]) / (v[i + 1] - v[i])
-    return start_time_s + (i + frac) / fs

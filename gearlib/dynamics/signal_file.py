@@ -1,0 +1,102 @@
+"""The signal file of one simulation: its metadata and the driver that writes it.
+
+`signal_metadata` holds the metadata keys of a signal file (operating point, sampling, step,
+the full configuration); `write_simulation` simulates one operating point from the
+configuration and writes it to Parquet (CLI ``gearlib simulate``).
+"""
+
+from __future__ import annotations
+
+import pandas as pd
+
+from gearlib.core.channels import channel_unit
+from gearlib.core.io import write_parquet
+from gearlib.core.parameters import System, load_config, load_torque_Nm
+from gearlib.dynamics.simulate import check_operating_point, simulate
+from gearlib.physics.stiffness_table import stiffness_table_from_config
+from gearlib.sensors.path import sensor_config
+
+
+def write_simulation(
+    path,
+    crack_depth_m: float,
+    input_torque_Nm: float,
+    speed_rpm: float,
+    duration_s: float,
+    fs_hz: float | None = None,
+    config_path=None,
+    progress: bool = True,
+):
+    """Simulate one operating point from the configuration and write it to Parquet.
+
+    Parameters
+    ----------
+    path : str or Path
+        Output file (written atomically).
+    crack_depth_m : float
+        Crack depth q [m] (mesh stiffness from :func:`gearlib.physics.stiffness_table.stiffness_table_from_config`).
+    input_torque_Nm, speed_rpm, duration_s : float
+        T_p [N·m], pinion speed [rpm], recorded duration after the transient [s].
+    fs_hz : float, optional
+        Output sampling rate [Hz]; default ``simulation.fs_hz`` of the configuration.
+    config_path : str or Path, optional
+        YAML laid over the defaults.
+    progress : bool
+        Show a progress bar.
+
+    Returns
+    -------
+    Path
+        The written file. Its metadata hold the operating point, the step, the gear teeth, the
+        full merged configuration and the gearlib version.
+    """
+    config = load_config(config_path)
+    system = System.from_config(config)
+    sim = config["simulation"]
+    fs = float(sim["fs_hz"] if fs_hz is None else fs_hz)
+    transient = float(sim["transient_s"])
+    safety = float(sim["step_safety"])
+    # the operating point is checked before the stiffness table is computed
+    check_operating_point(input_torque_Nm, speed_rpm, duration_s, fs, transient, safety)
+    table = stiffness_table_from_config(config, crack_depth_m)
+    df = simulate(system, table["mesh_stiffness_N_per_m"].to_numpy(), input_torque_Nm, speed_rpm,
+                  duration_s, fs, transient, step_safety=safety, progress=progress, sensor=sensor_config(config))
+    metadata = signal_metadata(df, system, config, crack_depth_m, input_torque_Nm, speed_rpm, fs, transient,
+                               duration_s)
+    units = {c: channel_unit(c) for c in df.columns}
+    return write_parquet(df, path, metadata=metadata, units=units)
+
+
+def signal_metadata(df: pd.DataFrame, system: System, config: dict, crack_depth_m: float,
+                    input_torque_Nm: float, speed_rpm: float, fs_hz: float, transient_s: float,
+                    duration_s: float) -> dict:
+    """The metadata of a signal file: operating point, sampling, step and the full configuration.
+
+    Parameters
+    ----------
+    df : DataFrame
+        :func:`gearlib.dynamics.simulate.simulate` output (its ``attrs`` give the step and the anti-alias frequency).
+    system : System
+        The parameters simulated (the gear teeth and the ratio come from it).
+    config : dict
+        The merged configuration, recorded whole.
+    crack_depth_m, input_torque_Nm, speed_rpm, fs_hz, transient_s, duration_s : float
+        q [m], T_p [N·m], pinion speed [rpm], sampling rate [Hz], discarded start [s] and
+        recorded duration [s] of the run.
+    """
+    return {
+        "crack_depth_m": float(crack_depth_m),
+        "input_torque_Nm": float(input_torque_Nm),
+        "load_torque_Nm": load_torque_Nm(float(input_torque_Nm), system.gears),
+        "speed_rpm": float(speed_rpm),
+        "fs_hz": float(fs_hz),
+        "teeth_pinion": system.gears.teeth_pinion,
+        "teeth_gear": system.gears.teeth_gear,
+        "transient_s": float(transient_s),
+        "duration_s": float(duration_s),
+        "dt_s": df.attrs["dt_s"],
+        "anti_alias_cutoff_hz": df.attrs["anti_alias_cutoff_hz"],
+        "channels": list(df.columns[1:]),
+        "stiffness_method": config["stiffness"].get("method", "pem"),
+        "config": config,
+    }
