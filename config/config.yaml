@@ -187,7 +187,7 @@ benchmark:
     tasks: [detection, severity, regression]
     models: [linear, random_forest, spectrum_linear]
 
-# ---- Reports (gearlib.report.pages, gearlib.report.figures) -----------------------------------------------
+# ---- Reports (gearlib.report.paper_page, dataset_page, benchmark_page; gearlib.report.figures) ------------
 # The paper's three cases, run nominally (no specimen variation, no sensor noise) at its
 # operating point, for reports/paper.html. Depths are written as in grid.crack_depth_mm so the
 # stiffness tables (data/stiffness/crack_{q}mm.parquet) are shared.

@@ -1,13 +1,15 @@
-"""The paper's Table 3 on simulated responses: q = 0, 0.7, 1.1 mm at 40 N·m and 1000 rpm."""
+"""The paper's Table 3 on simulated responses: q = 0, 0.7, 1.1 mm at 40 N·m and 1000 rpm; and the
+identities of the standard definitions checked on its published values."""
 
 import numpy as np
+import pandas as pd
 import pytest
 
 from gearlib.signals.features import compute_features
 from gearlib.physics.mesh_stiffness import stiffness_table_from_config
 from gearlib.core.parameters import System, load_config
 from gearlib.dynamics.simulate import simulate
-from gearlib.report.table3 import PAPER_TABLE3, TABLE3_INDICES, table3, table3_trends
+from gearlib.report.table3 import PAPER_TABLE3, TABLE3_INDICES, table3, table3_consistency, table3_trends
 
 DEPTHS_M = (0.0, 0.7e-3, 1.1e-3)
 TORQUE_NM, SPEED_RPM = 40.0, 1000.0  # the paper's operating point (Table 1)
@@ -71,3 +73,18 @@ def test_sidebands_rise_with_crack_depth_on_every_channel(signals, config):
         ser = [compute_features(signals[q][channel].to_numpy(), fs, SPEED_RPM, z1, z2)["ser"] for q in DEPTHS_M]
         assert ser[0] < 1e-3 * ser[2], channel
         assert ser[0] < ser[1] < ser[2], channel
+
+
+def test_table3_consistency_on_the_published_values():
+    check = table3_consistency()
+    # independent arithmetic on the printed values: 1.399 * 1.014 = 1.418586
+    assert check.loc[0, "peak × waveform"] == pytest.approx(1.418586)
+    assert (check["margin ≥ impulse ≥ peak"] == "violated").all()
+    assert (check["smallest of margin, impulse, peak"] == "margin_factor").all()
+    # a table that obeys the identities passes
+    ok = pd.DataFrame({"crack_depth_mm": [0.0], "kurtosis": [3.0], "margin_factor": [2.0],
+                       "peak_factor": [1.5], "waveform_factor": [1.2],
+                       "impulse_factor": [1.8]}).set_index("crack_depth_mm")
+    good = table3_consistency(ok)
+    assert good.loc[0, "difference"] == pytest.approx(0.0)
+    assert good.loc[0, "margin ≥ impulse ≥ peak"] == "holds"

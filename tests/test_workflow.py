@@ -334,8 +334,9 @@ def test_reports_of_the_tiny_run_hold_every_figure_and_table(run, page, kind):
     and self-contained."""
     import re
 
-    from gearlib.report import pages as report
+    from gearlib.report import benchmark_page, dataset_page, paper_page
 
+    report = {"paper": paper_page, "dataset": dataset_page, "benchmark": benchmark_page}[page]
     html_page = (run / f"reports/{page}.html").read_text()
     figures, tables = getattr(report, f"{kind}_FIGURES"), getattr(report, f"{kind}_TABLES")
     for name in figures:

@@ -7,7 +7,9 @@ impulse = peak x waveform and margin >= impulse >= peak for any signal, while th
 1.399 x 1.014 = 1.419 for an impulse factor of 1.389, and a margin factor below both. What a
 reproduction can show are its trends (four indices rise with depth, the waveform factor stays
 flat), channel by channel; :func:`table3` computes the indices for every channel and
-:func:`table3_trends` says which channels show them.
+:func:`table3_trends` says which channels show them. :func:`table3_consistency` checks the
+identities on the published values, and :func:`table3_side_by_side` puts their rows and ours in
+one table.
 """
 
 from __future__ import annotations
@@ -102,3 +104,53 @@ def table3_trends(table: pd.DataFrame) -> pd.DataFrame:
                                       if known.any() else np.nan)
         out[channel] = row
     return pd.DataFrame.from_dict(out, orient="index").rename_axis("channel")
+
+
+def table3_consistency(paper: pd.DataFrame = PAPER_TABLE3) -> pd.DataFrame:
+    """Check the identities every signal satisfies on the paper's Table 3.
+
+    For any signal, impulse factor = peak factor × waveform factor, and margin factor >=
+    impulse factor >= peak factor (standard definitions, `gearlib.signals.indices`).
+
+    Parameters
+    ----------
+    paper : DataFrame
+        Index ``crack_depth_mm``, columns the Table 3 indices (`gearlib.report.table3.PAPER_TABLE3`).
+
+    Returns
+    -------
+    DataFrame
+        Per crack depth: peak × waveform, the published impulse factor, their difference,
+        whether the ordering holds, and which of the three factors is the smallest.
+    """
+    out = pd.DataFrame({"crack_depth_mm": paper.index.to_numpy()})
+    p = paper.reset_index(drop=True)
+    out["peak × waveform"] = p["peak_factor"] * p["waveform_factor"]
+    out["published impulse"] = p["impulse_factor"]
+    out["difference"] = out["peak × waveform"] - out["published impulse"]
+    out["margin ≥ impulse ≥ peak"] = (
+        (p["margin_factor"] >= p["impulse_factor"]) & (p["impulse_factor"] >= p["peak_factor"])
+    ).map({True: "holds", False: "violated"})
+    out["smallest of margin, impulse, peak"] = (
+        p[["margin_factor", "impulse_factor", "peak_factor"]].idxmin(axis=1))
+    return out
+
+
+def table3_side_by_side(ours: pd.DataFrame) -> pd.DataFrame:
+    """The paper's Table 3 rows, then ours for each channel.
+
+    Parameters
+    ----------
+    ours : DataFrame
+        `gearlib.report.table3.table3` output with its index as columns (``channel``,
+        ``crack_depth_mm``, the indices).
+
+    Returns
+    -------
+    DataFrame
+        Columns ``source`` ("paper" or the channel), ``crack_depth_mm`` and the indices.
+    """
+    p = PAPER_TABLE3.reset_index().assign(source="paper")
+    o = ours.rename(columns={"channel": "source"})
+    cols = ["source", "crack_depth_mm", *TABLE3_INDICES]
+    return pd.concat([p[cols], o[cols]], ignore_index=True)

@@ -1,7 +1,9 @@
 # Self-contained HTML reports under reports/, and their figures as PNG for Snakemake's own
 # report (snakemake --report reports/workflow-report.html), each with a caption from
 # workflow/report/<page>_<figure>.rst (report_figures in common.smk).
-from gearlib.report.pages import BENCHMARK_FIGURES, DATASET_FIGURES, PAPER_FIGURES
+from gearlib.report.benchmark_page import BENCHMARK_FIGURES
+from gearlib.report.dataset_page import DATASET_FIGURES
+from gearlib.report.paper_page import PAPER_FIGURES
 
 
 rule report_paper:

@@ -6,7 +6,7 @@ sys.stderr = open(snakemake.log[0], "w", buffering=1)
 
 from gearlib.core.io import write_parquet
 from gearlib.core.parameters import load_config
-from gearlib.report.pages import g_reading_comparison
+from gearlib.physics.g_readings import g_reading_comparison
 
 config = load_config(snakemake.input.config)
 table = g_reading_comparison(config, config["paper"]["crack_depth_mm"])

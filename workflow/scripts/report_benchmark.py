@@ -5,7 +5,7 @@ from pathlib import Path
 
 sys.stderr = open(snakemake.log[0], "w", buffering=1)
 
-from gearlib.report.pages import write_benchmark_report
+from gearlib.report.benchmark_page import write_benchmark_report
 
 path = write_benchmark_report(
     snakemake.output.html,

@@ -5,7 +5,7 @@ from pathlib import Path
 
 sys.stderr = open(snakemake.log[0], "w", buffering=1)
 
-from gearlib.report.pages import write_dataset_report
+from gearlib.report.dataset_page import write_dataset_report
 
 settings = snakemake.params.report
 path = write_dataset_report(

@@ -6,7 +6,7 @@ from pathlib import Path
 sys.stderr = open(snakemake.log[0], "w", buffering=1)
 
 from gearlib.core.parameters import load_config
-from gearlib.report.pages import write_paper_report
+from gearlib.report.paper_page import write_paper_report
 
 config = load_config(snakemake.input.config)
 path = write_paper_report(

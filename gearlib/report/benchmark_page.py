@@ -1,0 +1,251 @@
+"""The benchmark page (``reports/benchmark.html``): the detection capability and the classifier
+benchmark, their tables and prose.
+
+The detection capability first (a90 per variant, probability of detection, ROC curves), then
+the classifiers (scores, noise robustness, confusion matrices, leakage). :func:`benchmark_report` builds the page from the benchmark's tables;
+:func:`write_benchmark_report` from its Parquet files.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from gearlib.ml import detection
+from gearlib.ml.benchmark import PRIMARY_METRIC, TIME_COLUMNS
+from gearlib.report.figures.benchmark import (confusion_figure, leakage_figure, noise_figure, pod_figure,
+                                              roc_figure, scores_figure)
+from gearlib.report.html import HtmlReport
+
+#: Figure names of the page, in page order (also the PNG file names, ``<name>.png``).
+BENCHMARK_FIGURES = ("pod", "roc", "scores", "noise_robustness", "confusion", "leakage")
+
+#: Table names of the page (``id`` of each ``<table>``).
+BENCHMARK_TABLES = ("detection_headline", "detection_best", "detection_rate_vs_depth", "detectors", "summary_primary", "summary",
+                    "leakage")
+
+
+def _clean_rows(scores: pd.DataFrame, channel_set: str | None = "all") -> pd.DataFrame:
+    """Rows trained and tested at the cleanest noise level on ``channel_set``
+    (``None``: every single-channel set, not ``"all"``)."""
+    clean = scores["snr_db"].max()
+    sets = scores["channel_set"] != "all" if channel_set is None else scores["channel_set"] == channel_set
+    keep = sets & (scores["snr_db"] == clean) & (scores["train_snr_db"] == clean)
+    return scores[keep]
+
+
+def primary_summary(scores: pd.DataFrame, metrics: Mapping[str, str],
+                    column: str = "protocol") -> pd.DataFrame:
+    """"mean ± std" over folds of each task's metric, rows (task, model), one column per value
+    of ``column`` (in order of appearance)."""
+    rows = []
+    for task, metric in metrics.items():
+        sub = scores[scores["task"] == task]
+        g = sub.groupby(["model", column], sort=False)[metric].agg(["mean", "std"])
+        for (model, key), r in g.iterrows():
+            std = 0.0 if pd.isna(r["std"]) else r["std"]
+            rows.append({"task": task, "metric": metric, "model": model, column: key,
+                         "cell": f"{r['mean']:.3f} ± {std:.3f}"})
+    if not rows:
+        return pd.DataFrame(columns=["task", "metric", "model"])
+    long = pd.DataFrame(rows)
+    wide = long.pivot_table(index=["task", "metric", "model"], columns=column, values="cell",
+                            aggfunc="first", sort=False)
+    return wide.reindex(columns=list(pd.unique(long[column]))).rename_axis(columns=None).reset_index()
+
+
+def confusion_tables(confusion: pd.DataFrame, protocol: str,
+                     channel_set: str = "all") -> dict[str, pd.DataFrame]:
+    """Square count tables (true × predicted) per task and model, summed over folds.
+
+    ``confusion`` is ``confusion.parquet`` (long form: ``task``, ``model``, ``protocol``,
+    ``channel_set``, ``train_snr_db``, ``snr_db``, ``fold``, ``true_class``, ``predicted_class``,
+    ``count``); rows of ``protocol`` and ``channel_set`` at the cleanest level are used, and
+    classes keep the order in which the table lists them.
+    """
+    sub = _clean_rows(confusion[confusion["protocol"] == protocol], channel_set)
+    out = {}
+    for (task, model), grp in sub.groupby(["task", "model"], sort=False):
+        labels = list(pd.unique(pd.concat([grp["true_class"], grp["predicted_class"]])))
+        m = grp.pivot_table(index="true_class", columns="predicted_class", values="count",
+                            aggfunc="sum", fill_value=0)
+        out[f"{task}: {model}"] = m.reindex(index=labels, columns=labels, fill_value=0)
+    return out
+
+
+def leakage_table(scores: pd.DataFrame, metrics: Mapping[str, str], leaky_protocol: str,
+                  main_protocol: str) -> pd.DataFrame:
+    """Mean score per task and model under the leaky and the honest split, and their gap
+    (NaN for a model scored under only one; tasks scored under only one are left out)."""
+    rows = []
+    for task, metric in metrics.items():
+        sub = scores[scores["task"] == task]
+        mean = sub.groupby(["model", "protocol"])[metric].mean().unstack("protocol")
+        if not {leaky_protocol, main_protocol} <= set(mean.columns):
+            continue
+        for model in mean.index:
+            leaky = mean.loc[model, leaky_protocol]
+            honest = mean.loc[model, main_protocol]
+            rows.append({"task": task, "model": model, "metric": metric, leaky_protocol: leaky,
+                         main_protocol: honest, "leaky − honest": leaky - honest})
+    return pd.DataFrame(rows)
+
+
+def detection_section(rep: HtmlReport, detections: pd.DataFrame, metrics: pd.DataFrame, pods: pd.DataFrame,
+                      curves: pd.DataFrame, reference: tuple[str, str] = ("fm4", "dte")) -> None:
+    """The detection-capability part of the benchmark page (tables of `gearlib.ml.detection`): a90
+    per variant first, then per variant the POD and ROC curves and the tables."""
+    alphas = sorted(pd.unique(metrics["fa_target"]))
+    alpha = alphas[0]
+    rep.heading("Detection capability")
+    rep.paragraph(
+        "Every detector alarms when its score exceeds a threshold set for a target false-alarm rate on "
+        "out-of-fold scores of the healthy training runs only; the test runs never set a threshold. Folds "
+        "by run (group_by_run) or by specimen (leave_one_specimen_out: one gear pair, its whole crack growth "
+        "history, held out, as a new gearbox). The standard features describe each window alone; the "
+        "specimen_baseline set adds its change from the specimen's own healthy baseline record (NA4*, NB4*, "
+        "residual and difference signals of TSA minus the baseline's TSA, each indicator's change). "
+        "healthy_only detectors (condition-indicator thresholds, Mahalanobis / Hotelling T², one-class "
+        "models) see healthy training runs only; group_by_run detectors are classifiers trained on healthy "
+        "and cracked runs. a90 is the crack depth detected with probability 0.9 (MIL-HDBK-1823A hit/miss "
+        "model fitted by maximum likelihood), a90/95 its one-sided 95 % likelihood-ratio upper bound; "
+        "neither is extrapolated beyond the tested depths. The best detector is chosen on the same test "
+        "folds it is scored on (optimistic by the selection); the reference, "
+        f"{reference[0]} of {reference[1]}, is fixed in advance.")
+    rep.table("detection_headline", detection.headline_table(metrics, pods, alpha),
+              f"a90 per variant: the best detector of each variant, folds, feature set and noise level at a "
+              f"target false-alarm rate of {alpha:.0%} (a90 and a90/95 [mm], balanced accuracy, ROC AUC).")
+    sentence = detection.variants_sentence(metrics, pods, alpha)
+    if sentence:
+        rep.paragraph(sentence.replace("\n- ", " ").replace("\n", " ").replace("`", ""))
+    rec = detection.recall_columns(metrics)
+    at = metrics[np.isclose(metrics["fa_target"], alpha)]
+    best = pd.concat([detection.best_detectors(metrics[metrics["variant"] == v], alpha, detection.HEADLINE_KEYS)
+                      for v in pd.unique(metrics["variant"])])
+    ref = at[(at["detector"] == reference[0]) & (at["channel_set"] == reference[1]) & (at["baseline"] == "global")
+             & (at["features"] == "standard") & (at["folds"] == at["folds"].iloc[0])]
+    chosen = pd.concat([best, ref]).drop_duplicates(subset=detection.DETECTOR_KEYS)
+    rep.table("detection_best", detection.capability_table(metrics, pods, chosen),
+              f"Per variant, the best detector per folds, feature set and noise level, and the reference, at a "
+              f"target false-alarm rate of {alpha:.0%}: balanced accuracy, realised false-alarm and detection "
+              "rates on the test runs, ROC AUC, a90 and a90/95 [mm].")
+    rep.figure("pod", pod_figure(chosen, pods, curves),
+               f"Probability of detection against crack depth at a target false-alarm rate of {alpha:.0%}, one row "
+               "per variant: fraction of test windows detected at each depth (points), the fitted hit/miss POD "
+               "curve (logit in ln depth, solid), its lower 95 % confidence band (dotted: the upper bound on the "
+               "depth a_p for each POD p), a90 (dashed) and a90/95 (triangle).")
+    rep.figure("roc", roc_figure(detections, chosen, alphas),
+               "ROC curves of the same detectors, one row per variant, test windows of every fold pooled; dashed "
+               "lines at the target false-alarm rates.")
+    rates = metrics.merge(chosen[detection.DETECTOR_KEYS], on=detection.DETECTOR_KEYS)
+    rep.table("detection_rate_vs_depth",
+              rates[["variant", "folds", "features", "protocol", "snr_db", "detector", "channel_set", "baseline",
+                     "fa_target", "false_alarm_rate", *rec]].rename(columns={c: c[len("recall_"):] for c in rec}),
+              "Detection rate per crack depth [mm] of the same detectors at each target false-alarm rate, "
+              "with the realised false-alarm rate on the healthy test runs.")
+    rep.table("detectors", detection.capability_table(metrics, pods, metrics),
+              "Every detector at every target false-alarm rate and noise level (realised rates on the "
+              "test runs; a90 and a90/95 [mm])", collapsed=True)
+
+
+def benchmark_report(
+    scores: pd.DataFrame,
+    summary: pd.DataFrame,
+    confusion: pd.DataFrame,
+    detection: Mapping[str, pd.DataFrame],
+    main_protocol: str = "group_by_run",
+    leaky_protocol: str = "random_window",
+    noisy_protocol: str = "train_clean_test_noisy",
+) -> HtmlReport:
+    """The detection and classifier benchmark.
+
+    Parameters
+    ----------
+    scores, summary, confusion : DataFrame
+        ``data/benchmark/scores.parquet``, ``summary.parquet`` and ``confusion.parquet``
+        (columns of `gearlib.ml.benchmark`).
+    detection : mapping of str to DataFrame
+        ``detections``, ``metrics``, ``pods`` and ``curves``: ``detections.parquet``,
+        ``detection_metrics.parquet``, ``pod.parquet`` and ``pod_curves.parquet``
+        (`gearlib.ml.detection`).
+    main_protocol : str
+        The honest protocol (runs kept together), used for the noise and confusion figures.
+    leaky_protocol : str
+        The random-window split it is compared with.
+    noisy_protocol : str
+        Trained at the cleanest level, tested at every level.
+    """
+    metrics = {t: PRIMARY_METRIC[t] for t in PRIMARY_METRIC if t in set(scores["task"])}
+    clean = _clean_rows(scores)
+    rep = HtmlReport("gearlib: the fault-detection and classifier benchmark")
+    detection_section(rep, detection["detections"], detection["metrics"], detection["pods"], detection["curves"])
+    rep.heading("Classifiers")
+    rep.paragraph(
+        f"{len(scores)} score rows: tasks {', '.join(metrics)}; models "
+        f"{', '.join(pd.unique(scores['model']))}; protocols "
+        f"{', '.join(pd.unique(scores['protocol']))}. Unless a figure varies them, figures show "
+        f"all channels together, trained and tested at the cleanest noise level "
+        f"({scores['snr_db'].max():g} dB). Classification is scored by balanced accuracy, the "
+        "crack-depth regression by its mean absolute error."
+    )
+    rep.heading("Summary")
+    rep.table("summary_primary", primary_summary(clean, metrics),
+              "Primary score (balanced accuracy; MAE [mm] for the regression), mean ± standard "
+              "deviation over folds, all channels, cleanest noise level.")
+    # wall times are the only scores that change from run to run; leave them out of the page
+    timing = [f"total_{c}" for c in TIME_COLUMNS]
+    rep.table("summary", summary.drop(columns=timing, errors="ignore"),
+              "Every score of summary.parquet: mean and standard deviation over folds, one row "
+              "per task, model, protocol, channel set and noise level", collapsed=True)
+    channels = _clean_rows(scores, channel_set=None)
+    if len(channels):
+        rep.table("channels", primary_summary(channels, metrics, column="channel_set"),
+                  "Primary score per channel set (one sensor at a time), protocols pooled, "
+                  "cleanest noise level: which sensor location carries the fault.")
+    rep.heading("Scores per protocol and model")
+    rep.figure("scores", scores_figure(clean[clean["protocol"] != noisy_protocol], metrics),
+               "Mean score over folds per protocol and model (error bars: standard deviation "
+               "over folds), all channels, cleanest noise level.")
+    rep.heading("Noise robustness")
+    allch = scores[scores["channel_set"] == "all"]
+    same = allch[(allch["protocol"] == main_protocol) & (allch["snr_db"] == allch["train_snr_db"])]
+    cross = allch[allch["protocol"] == noisy_protocol]
+    rep.figure("noise_robustness", noise_figure(same, cross, metrics),
+               f"Score against the sensor signal-to-noise ratio, mean over the folds of "
+               f"{main_protocol}: trained and tested at each level (solid), trained at the "
+               f"cleanest level and tested at each ({noisy_protocol}, dashed).")
+    rep.heading("Confusion matrices")
+    rep.figure("confusion", confusion_figure(confusion_tables(confusion, main_protocol)),
+               f"Confusion matrices of protocol {main_protocol} (all channels, cleanest level), "
+               "counts summed over folds, each row normalised to its true class.")
+    rep.heading("Leakage: random-window split against group split")
+    rep.paragraph(
+        "Windows cut from one run share that run's physical realisation (its tooth profile "
+        "errors, load ripple, parameter scatter) and its operating point. A random split of "
+        "windows puts windows of the same run in training and test, so a model can score by "
+        "recognising the run rather than the crack; keeping each run on one side "
+        f"({main_protocol}) removes that shortcut. The gap between the two is the leak."
+    )
+    rep.figure("leakage", leakage_figure(clean, metrics, [leaky_protocol, main_protocol]),
+               f"The same models under {leaky_protocol} (windows split at random) and "
+               f"{main_protocol} (runs kept together); mean and standard deviation over folds.")
+    rep.table("leakage", leakage_table(clean, metrics, leaky_protocol, main_protocol),
+              "Mean score per task and model under each split, and the difference.")
+    return rep
+
+
+def write_benchmark_report(html_path: str | Path, scores_path: str | Path, summary_path: str | Path,
+                           confusion_path: str | Path, detection_paths: Mapping[str, str | Path],
+                           figure_dir: str | Path | None = None) -> Path:
+    """Build ``reports/benchmark.html`` from the benchmark's Parquet outputs.
+
+    ``detection_paths`` maps ``detections``, ``metrics``, ``pods`` and ``curves`` to the detection
+    tables (see :func:`benchmark_report`).
+    """
+    rep = benchmark_report(pd.read_parquet(scores_path), pd.read_parquet(summary_path),
+                           pd.read_parquet(confusion_path),
+                           {k: pd.read_parquet(v) for k, v in detection_paths.items()})
+    return rep.write(html_path, figure_dir)

@@ -1,0 +1,271 @@
+"""Figures of the benchmark page: probability of detection and ROC curves of the detectors, and the
+classifiers' scores, noise robustness, confusion matrices and leakage."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from itertools import product
+
+import numpy as np
+import pandas as pd
+from matplotlib import colormaps
+from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
+from sklearn.metrics import roc_curve
+
+from gearlib.ml.detection import DETECTOR_KEYS, recall_columns
+from gearlib.ml.pod import FITTED, pod_curve
+from gearlib.report.figures.common import figure_grid
+
+#: Axis label of each classification / regression score column.
+METRIC_LABELS = {
+    "accuracy": "accuracy [-]",
+    "balanced_accuracy": "balanced accuracy [-]",
+    "f1_macro": "macro F1 [-]",
+    "mae_mm": "mean absolute error [mm]",
+    "r2": "R² [-]",
+}
+
+
+def _bars(a, table: pd.DataFrame, err: pd.DataFrame | None = None) -> None:
+    """Grouped bars: one group per row of ``table``, one bar per column."""
+    n = table.shape[1]
+    width = 0.8 / max(n, 1)
+    x = np.arange(len(table))
+    for i, col in enumerate(table.columns):
+        yerr = None if err is None else err[col].to_numpy()
+        a.bar(x + (i - (n - 1) / 2) * width, table[col].to_numpy(), width, yerr=yerr,
+              capsize=2, label=str(col))
+    a.set_xticks(x, [str(i) for i in table.index], fontsize=8, rotation=15)
+
+
+def scores_figure(scores: pd.DataFrame, metrics: Mapping[str, str]) -> Figure:
+    """Mean score and fold spread per protocol and model, one panel per task.
+
+    Parameters
+    ----------
+    scores : DataFrame
+        Rows of ``scores.parquet`` (columns ``task``, ``model``, ``protocol``, ``fold`` and the
+        metric columns), already restricted to one noise level and channel set.
+    metrics : mapping of str to str
+        Task -> metric column drawn for it (e.g. balanced accuracy, MAE).
+    """
+    tasks = [t for t in metrics if t in set(scores["task"])]
+    fig, ax = figure_grid(len(tasks), 1, 12.0, 3.3 * len(tasks) + 0.4)
+    for a, task in zip(ax[:, 0], tasks):
+        metric = metrics[task]
+        sub = scores[scores["task"] == task]
+        g = sub.groupby(["protocol", "model"])[metric]
+        order = {"index": list(pd.unique(sub["protocol"])), "columns": list(pd.unique(sub["model"]))}
+        _bars(a, g.mean().unstack("model").reindex(**order),
+              g.std(ddof=0).unstack("model").reindex(**order))
+        if metric == "mae_mm":
+            a.set_yscale("log")  # one poor model's error would flatten every other bar
+        a.set_ylabel(METRIC_LABELS.get(metric, metric) + (" (log)" if metric == "mae_mm" else ""),
+                     fontsize=8)
+        a.set_title(f"task: {task}", loc="left", fontsize=9)
+        a.grid(axis="y", alpha=0.3, which="both")
+        a.legend(fontsize=7, loc="center left", bbox_to_anchor=(1.0, 0.5))
+    ax[-1, 0].set_xlabel("protocol (error bars: standard deviation over folds)")
+    fig.suptitle("Scores per protocol and model")
+    return fig
+
+
+def noise_figure(same: pd.DataFrame, cross: pd.DataFrame, metrics: Mapping[str, str]) -> Figure:
+    """Score against sensor noise level, one colour per model, one panel per task.
+
+    Parameters
+    ----------
+    same : DataFrame
+        Score rows trained and tested at the same level (solid lines); models scored at one
+        level only are left out.
+    cross : DataFrame
+        Score rows trained at the cleanest level and tested at each level (dashed lines).
+    metrics : mapping of str to str
+        Task -> metric column. Points are means over folds; the level is ``snr_db`` [dB].
+    """
+    # only models scored at more than one level make a curve
+    levels = same.groupby(["task", "model"])["snr_db"].transform("nunique")
+    same = same[levels > 1]
+    tasks = [t for t in metrics if t in set(same["task"]) | set(cross["task"])]
+    models = list(pd.unique(pd.concat([same["model"], cross["model"]])))
+    color = {m: colormaps["tab10"](i % 10) for i, m in enumerate(models)}
+    fig, ax = figure_grid(1, max(len(tasks), 1), 4.5 * max(len(tasks), 1), 3.6)
+    if not tasks:
+        ax[0, 0].text(0.5, 0.5, "no scores at more than one noise level", ha="center",
+                      va="center", transform=ax[0, 0].transAxes)
+        ax[0, 0].set_axis_off()
+        return fig
+    for a, task in zip(ax[0], tasks):
+        metric = metrics[task]
+        for df, style in ((same, "-"), (cross, "--")):
+            sub = df[df["task"] == task]
+            mean = sub.groupby(["snr_db", "model"])[metric].mean().unstack("model").sort_index()
+            for model in mean.columns:
+                a.plot(mean.index, mean[model], style, color=color[model], marker="o", ms=3)
+        a.set_xlabel("signal-to-noise ratio [dB]")
+        a.set_ylabel(METRIC_LABELS.get(metric, metric), fontsize=8)
+        a.set_title(f"task: {task}", fontsize=9)
+        a.grid(alpha=0.3)
+    handles = [Line2D([], [], color=color[m], marker="o", ms=3, label=m) for m in models]
+    handles += [Line2D([], [], color="k", ls="-", label="trained at the tested level"),
+                Line2D([], [], color="k", ls="--", label="trained at the cleanest level")]
+    ax[0, -1].legend(handles=handles, fontsize=7, loc="center left", bbox_to_anchor=(1.0, 0.5))
+    fig.suptitle("Noise robustness")
+    return fig
+
+
+def confusion_figure(matrices: Mapping[str, pd.DataFrame]) -> Figure:
+    """Confusion matrices as heat maps, rows normalised to the true class.
+
+    Parameters
+    ----------
+    matrices : mapping of str to DataFrame
+        Panel title -> square count table (index: true class, columns: predicted class).
+    """
+    n = len(matrices)
+    ncols = min(n, 4)
+    nrows = math.ceil(n / ncols)
+    fig, ax = figure_grid(nrows, ncols, 3.6 * ncols, 3.9 * nrows)
+    for a in ax.flat[n:]:
+        a.set_visible(False)
+    for a, (title, m) in zip(ax.flat, matrices.items()):
+        counts = m.to_numpy(dtype=float)
+        totals = counts.sum(axis=1, keepdims=True)
+        frac = np.divide(counts, totals, out=np.zeros_like(counts), where=totals > 0)
+        im = a.imshow(frac, vmin=0.0, vmax=1.0, cmap="Blues")
+        for (i, j), v in np.ndenumerate(frac):
+            a.text(j, i, f"{v:.2f}", ha="center", va="center", fontsize=7,
+                   color="white" if v > 0.6 else "black")
+        a.set_xticks(range(m.shape[1]), [str(c) for c in m.columns], fontsize=7, rotation=45)
+        a.set_yticks(range(m.shape[0]), [str(c) for c in m.index], fontsize=7)
+        a.set_xlabel("predicted", fontsize=8)
+        a.set_ylabel("true", fontsize=8)
+        a.set_title(title, fontsize=9)
+    fig.colorbar(im, ax=ax.ravel().tolist(), shrink=0.8, label="fraction of the true class [-]")
+    fig.suptitle("Confusion matrices (summed over folds)")
+    return fig
+
+
+def leakage_figure(scores: pd.DataFrame, metrics: Mapping[str, str],
+                   protocols: Sequence[str]) -> Figure:
+    """Random-window split against group split: the same models, one panel per task.
+
+    ``scores`` holds the rows of the compared ``protocols`` (first the leaky one) at one noise
+    level and channel set; tasks scored under only some of them are left out.
+    """
+    tasks = [t for t in metrics
+             if set(protocols) <= set(scores.loc[scores["task"] == t, "protocol"])]
+    fig, ax = figure_grid(1, len(tasks), 4.8 * len(tasks), 3.8)
+    for a, task in zip(ax[0], tasks):
+        metric = metrics[task]
+        sub = scores[(scores["task"] == task) & scores["protocol"].isin(protocols)]
+        g = sub.groupby(["model", "protocol"])[metric]
+        order = {"index": list(pd.unique(sub["model"])), "columns": list(protocols)}
+        _bars(a, g.mean().unstack("protocol").reindex(**order),
+              g.std(ddof=0).unstack("protocol").reindex(**order))
+        a.set_ylabel(METRIC_LABELS.get(metric, metric), fontsize=8)
+        a.set_title(f"task: {task}", fontsize=9)
+        a.grid(axis="y", alpha=0.3)
+        a.legend(fontsize=7)
+    fig.suptitle("Leakage: windows split at random against runs kept together")
+    return fig
+
+
+def _detector_label(row) -> str:
+    return (f"{row['detector']} · {row['channel_set']} · {row['baseline']} ({row['protocol']}; "
+            f"{row['features']} features, {row['folds']} folds)")
+
+
+def pod_figure(chosen: pd.DataFrame, pods: pd.DataFrame, curves: pd.DataFrame) -> Figure:
+    """Probability of detection against crack depth, one panel per variant and noise level.
+
+    Parameters
+    ----------
+    chosen : DataFrame
+        Rows of ``detection_metrics.parquet`` (the detectors drawn, one target false-alarm
+        rate): their ``recall_<q>mm`` columns are the hit fractions drawn as points.
+    pods : DataFrame
+        ``pod.parquet``: the fitted curve (``b0``, ``b1``, ``link``, ``scale``), ``a90_mm``,
+        ``a90_95_mm`` of each.
+    curves : DataFrame
+        ``pod_curves.parquet``: the lower 95 % confidence band (``pod`` against ``depth_95_mm``).
+    """
+    keys = [*DETECTOR_KEYS, "fa_target"]
+    levels = sorted(pd.unique(chosen["snr_db"]), reverse=True)
+    variants = list(pd.unique(chosen["variant"]))
+    fig, ax = figure_grid(len(variants), max(len(levels), 1), 4.6 * max(len(levels), 1), 4.0 * len(variants))
+    rec = recall_columns(chosen)
+    depths = np.array([float(c[len("recall_"):-2]) for c in rec])
+    grid = np.linspace(depths.min(), depths.max(), 200) if depths.size else np.array([])
+    labels = list(pd.unique(chosen.apply(_detector_label, axis=1)))
+    color = {lab: colormaps["tab10"](i % 10) for i, lab in enumerate(labels)}
+    merged = chosen.merge(pods, on=keys, how="left")
+    for (variant, lv), a in zip(product(variants, levels), ax.ravel()):
+        for _, r in merged[(merged["snr_db"] == lv) & (merged["variant"] == variant)].iterrows():
+            c = color[_detector_label(r)]
+            a.plot(depths, r[rec].to_numpy(float), "o", color=c, ms=4)
+            if r["status"] in FITTED:
+                a.plot(grid, pod_curve(grid, r["b0"], r["b1"], r["link"], r["scale"]), "-", color=c, lw=1.2)
+                band = curves
+                for k in keys:
+                    band = band[band[k] == r[k]]
+                # drawn inside the tested depths only: beyond them it would be extrapolation
+                band = band[np.isfinite(band["depth_95_mm"]) & (band["depth_95_mm"] <= depths.max())]
+                a.plot(band["depth_95_mm"], band["pod"], ":", color=c, lw=1.0)
+            if r["status"] == "fitted":
+                a.axvline(r["a90_mm"], color=c, ls="--", lw=0.8)
+                if np.isfinite(r["a90_95_mm"]):
+                    a.plot([r["a90_95_mm"]], [0.9], "v", color=c, ms=6)
+        a.axhline(0.9, color="0.5", lw=0.6)
+        a.set_ylim(-0.03, 1.03)
+        a.set_xlabel("crack depth q [mm]")
+        a.set_ylabel("probability of detection [-]")
+        a.set_title(f"{variant}: SNR {lv:g} dB, target false-alarm rate {chosen['fa_target'].iloc[0]:.0%}",
+                    fontsize=9)
+        a.grid(alpha=0.3)
+    handles = [Line2D([], [], color=color[lab], marker="o", ms=4, label=lab) for lab in labels]
+    handles += [Line2D([], [], color="k", ls="-", label="fitted POD (hit/miss, MLE)"),
+                Line2D([], [], color="k", ls=":", label="95 % lower confidence band"),
+                Line2D([], [], color="k", ls="--", label="a90"),
+                Line2D([], [], color="k", marker="v", ls="", label="a90/95")]
+    fig.legend(handles=handles, fontsize=7, loc="outside lower center", ncols=2)
+    fig.suptitle("Probability of detection against crack depth (points: fraction of windows detected)")
+    return fig
+
+
+def roc_figure(detections: pd.DataFrame, chosen: pd.DataFrame, alphas: Sequence[float]) -> Figure:
+    """ROC curves of the ``chosen`` detectors, one panel per variant and noise level.
+
+    ``detections`` is ``detections.parquet`` (``score`` per test window); each curve pools the
+    test windows of every fold (``sklearn.metrics.roc_curve``). Vertical lines mark the target
+    false-alarm rates ``alphas``.
+    """
+    levels = sorted(pd.unique(chosen["snr_db"]), reverse=True)
+    variants = list(pd.unique(chosen["variant"]))
+    fig, ax = figure_grid(len(variants), max(len(levels), 1), 4.6 * max(len(levels), 1), 4.0 * len(variants))
+    labels = list(pd.unique(chosen.apply(_detector_label, axis=1)))
+    color = {lab: colormaps["tab10"](i % 10) for i, lab in enumerate(labels)}
+    sel = detections.merge(chosen[DETECTOR_KEYS].drop_duplicates(), on=DETECTOR_KEYS)
+    for (variant, lv), a in zip(product(variants, levels), ax.ravel()):
+        for key, g in sel[(sel["snr_db"] == lv) & (sel["variant"] == variant)].groupby(DETECTOR_KEYS, sort=False):
+            fpr, tpr, _ = roc_curve(g["crack_depth_mm"] > 0, g["score"])
+            lab = _detector_label(dict(zip(DETECTOR_KEYS, key)))
+            a.plot(fpr, tpr, color=color[lab], lw=1.2, label=lab)
+        for alpha in alphas:
+            a.axvline(alpha, color="0.5", ls="--", lw=0.6)
+        chance = np.linspace(0.0, 1.0, 401)  # many points: the diagonal is curved on this axis
+        a.plot(chance, chance, color="0.7", lw=0.6)
+        a.set_xscale("symlog", linthresh=0.01)
+        a.set_xlim(0, 1)
+        a.set_xlabel("false-alarm rate [-] (linear below 0.01, log above)")
+        a.set_ylabel("detection rate [-]")
+        a.set_title(f"{variant}: SNR {lv:g} dB", fontsize=9)
+        a.grid(alpha=0.3)
+    legend = {}
+    for a in ax.ravel():
+        legend.update(zip(*reversed(a.get_legend_handles_labels())))
+    fig.legend(list(legend.values()), list(legend), fontsize=7, loc="outside lower center", ncols=2)
+    fig.suptitle("ROC curves (test windows of every fold; dashed: target false-alarm rates)")
+    return fig

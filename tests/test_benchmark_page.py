@@ -1,0 +1,58 @@
+"""Tests of gearlib.report.benchmark_page: the benchmark page holds every figure and table, picks the
+best detectors and the reference, and measures the leak of the random-window split."""
+
+from __future__ import annotations
+
+import pandas as pd
+import pytest
+
+from gearlib.report.benchmark_page import BENCHMARK_FIGURES, BENCHMARK_TABLES, benchmark_report, write_benchmark_report
+from report_helpers import check_page, synthetic_confusion, synthetic_detection, synthetic_scores, write_tiny_inputs
+
+
+def test_benchmark_report_holds_every_figure_and_table():
+    rep = benchmark_report(synthetic_scores(), pd.DataFrame({"task": ["x"], "mean": [0.5]}),
+                                  synthetic_confusion(), synthetic_detection())
+    check_page(rep.render(), BENCHMARK_FIGURES, BENCHMARK_TABLES)
+    best = rep.tables["detection_best"]
+    # the best detector of each level (over both protocols) and the reference, fm4 of dte, at each level
+    metrics = synthetic_detection()["metrics"]
+    top = metrics[metrics["fa_target"] == 0.01].groupby("snr_db")["balanced_accuracy"].max()
+    assert {("fm4", "40"), ("fm4", "10")} <= set(zip(best["detector"], best["snr_db"])) and len(best) <= 4
+    for level, value in top.items():
+        assert best.loc[best["snr_db"] == f"{level:g}", "balanced_accuracy"].max() == value
+    headline = rep.tables["detection_headline"]
+    assert headline[["variant", "snr_db"]].values.tolist() == [["realistic", "40"], ["realistic", "10"]]
+    leak = rep.tables["leakage"]
+    rf = leak[(leak["task"] == "detection") & (leak["model"] == "random_forest")].iloc[0]
+    # synthetic scores: random_window 0.9, group_by_run 0.7 (+ < 0.01 jitter)
+    assert rf["leaky − honest"] == pytest.approx(0.2, abs=0.011)
+
+
+def test_benchmark_page_leaves_out_wall_times():
+    summary = pd.DataFrame({"task": ["detection"], "balanced_accuracy_mean": [0.5],
+                            "total_fit_time_s": [1.234], "total_predict_time_s": [0.01]})
+    rep = benchmark_report(synthetic_scores(), summary, synthetic_confusion(), synthetic_detection())
+    assert list(rep.tables["summary"].columns) == ["task", "balanced_accuracy_mean"]
+
+
+def test_benchmark_report_per_channel_table():
+    scores = synthetic_scores()
+    one = scores[(scores["protocol"] == "group_by_run") & (scores["task"] == "detection")]
+    per_channel = pd.concat([one.assign(channel_set="acc_y1", balanced_accuracy=0.6),
+                             one.assign(channel_set="dte", balanced_accuracy=0.8)])
+    rep = benchmark_report(pd.concat([scores, per_channel], ignore_index=True),
+                                  pd.DataFrame({"task": ["x"]}), synthetic_confusion(), synthetic_detection())
+    table = rep.tables["channels"].set_index("model")
+    assert list(table.columns) == ["task", "metric", "acc_y1", "dte"]
+    assert table.loc["random_forest", "dte"] == "0.800 ± 0.000"
+    # without single-channel rows there is no per-channel table
+    assert "channels" not in benchmark_report(scores, pd.DataFrame({"task": ["x"]}),
+                                                     synthetic_confusion(), synthetic_detection()).tables
+
+
+def test_benchmark_report_from_files(tmp_path):
+    p = write_tiny_inputs(tmp_path)
+    out = write_benchmark_report(tmp_path / "benchmark.html", p["scores"], p["summary"],
+                                        p["confusion"], p["detection"])
+    check_page(out.read_text(encoding="utf-8"), BENCHMARK_FIGURES, BENCHMARK_TABLES)
