@@ -56,3 +56,15 @@ def test_benchmark_report_from_files(tmp_path):
     out = write_benchmark_report(tmp_path / "benchmark.html", p["scores"], p["summary"],
                                         p["confusion"], p["detection"])
     check_page(out.read_text(encoding="utf-8"), BENCHMARK_FIGURES, BENCHMARK_TABLES)
+
+
+def test_benchmark_page_leads_with_the_pod_figure_then_the_a90_table():
+    rep = benchmark_report(synthetic_scores(), pd.DataFrame({"task": ["x"]}), synthetic_confusion(),
+                           synthetic_detection())
+    page = rep.render()
+    at = {name: page.index(f'id="{name}"') for name in
+          [f"fig-{n}" for n in rep.figures] + [f"table-{n}" for n in rep.tables]}
+    assert sorted(at, key=at.get)[:2] == ["fig-pod", "table-detection_headline"]
+    # nothing but the section heading before the figure
+    body = page[page.index("</h1>") + len("</h1>"):at["fig-pod"]]
+    assert body.strip() == '<h2>Detection capability</h2>\n<figure'

@@ -1,8 +1,10 @@
 """The benchmark page (``reports/benchmark.html``): the detection capability and the classifier
 benchmark, their tables and prose.
 
-The detection capability first (a90 per variant, probability of detection, ROC curves), then
-the classifiers (scores, noise robustness, confusion matrices, leakage). :func:`benchmark_report` builds the page from the benchmark's tables;
+The page leads with what people would rather look at: the probability-of-detection figure, then
+the a90 table; then how the detectors are built and scored, the best of them in detail (ROC
+curves, detection rate per depth), and the classifiers (scores, noise robustness, confusion
+matrices, leakage). :func:`benchmark_report` builds the page from the benchmark's tables;
 :func:`write_benchmark_report` from its Parquet files.
 """
 
@@ -96,11 +98,31 @@ def leakage_table(scores: pd.DataFrame, metrics: Mapping[str, str], leaky_protoc
 
 def detection_section(rep: HtmlReport, detections: pd.DataFrame, metrics: pd.DataFrame, pods: pd.DataFrame,
                       curves: pd.DataFrame, reference: tuple[str, str] = ("fm4", "dte")) -> None:
-    """The detection-capability part of the benchmark page (tables of `gearlib.ml.detection`): a90
-    per variant first, then per variant the POD and ROC curves and the tables."""
+    """The detection-capability part of the benchmark page (tables of `gearlib.ml.detection`): the
+    POD figure first, then a90 per variant, how the detectors are built and scored, and per variant
+    the best detectors, their ROC curves and the tables."""
     alphas = sorted(pd.unique(metrics["fa_target"]))
     alpha = alphas[0]
+    rec = detection.recall_columns(metrics)
+    at = metrics[np.isclose(metrics["fa_target"], alpha)]
+    best = pd.concat([detection.best_detectors(metrics[metrics["variant"] == v], alpha, detection.HEADLINE_KEYS)
+                      for v in pd.unique(metrics["variant"])])
+    ref = at[(at["detector"] == reference[0]) & (at["channel_set"] == reference[1]) & (at["baseline"] == "global")
+             & (at["features"] == "standard") & (at["folds"] == at["folds"].iloc[0])]
+    chosen = pd.concat([best, ref]).drop_duplicates(subset=detection.DETECTOR_KEYS)
     rep.heading("Detection capability")
+    # what people come for first: the POD curves, then a90 per variant
+    rep.figure("pod", pod_figure(chosen, pods, curves),
+               f"Probability of detection against crack depth at a target false-alarm rate of {alpha:.0%}, one row "
+               "per variant: fraction of test windows detected at each depth (points), the fitted hit/miss POD "
+               "curve (logit in ln depth, solid), its lower 95 % confidence band (dotted: the upper bound on the "
+               "depth a_p for each POD p), a90 (dashed) and a90/95 (triangle).")
+    rep.table("detection_headline", detection.headline_table(metrics, pods, alpha),
+              f"a90 per variant: the best detector of each variant, folds, feature set and noise level at a "
+              f"target false-alarm rate of {alpha:.0%} (a90 and a90/95 [mm], balanced accuracy, ROC AUC).")
+    sentence = detection.variants_sentence(metrics, pods, alpha)
+    if sentence:
+        rep.paragraph(sentence.replace("\n- ", " ").replace("\n", " ").replace("`", ""))
     rep.paragraph(
         "Every detector alarms when its score exceeds a threshold set for a target false-alarm rate on "
         "out-of-fold scores of the healthy training runs only; the test runs never set a threshold. Folds "
@@ -115,28 +137,10 @@ def detection_section(rep: HtmlReport, detections: pd.DataFrame, metrics: pd.Dat
         "neither is extrapolated beyond the tested depths. The best detector is chosen on the same test "
         "folds it is scored on (optimistic by the selection); the reference, "
         f"{reference[0]} of {reference[1]}, is fixed in advance.")
-    rep.table("detection_headline", detection.headline_table(metrics, pods, alpha),
-              f"a90 per variant: the best detector of each variant, folds, feature set and noise level at a "
-              f"target false-alarm rate of {alpha:.0%} (a90 and a90/95 [mm], balanced accuracy, ROC AUC).")
-    sentence = detection.variants_sentence(metrics, pods, alpha)
-    if sentence:
-        rep.paragraph(sentence.replace("\n- ", " ").replace("\n", " ").replace("`", ""))
-    rec = detection.recall_columns(metrics)
-    at = metrics[np.isclose(metrics["fa_target"], alpha)]
-    best = pd.concat([detection.best_detectors(metrics[metrics["variant"] == v], alpha, detection.HEADLINE_KEYS)
-                      for v in pd.unique(metrics["variant"])])
-    ref = at[(at["detector"] == reference[0]) & (at["channel_set"] == reference[1]) & (at["baseline"] == "global")
-             & (at["features"] == "standard") & (at["folds"] == at["folds"].iloc[0])]
-    chosen = pd.concat([best, ref]).drop_duplicates(subset=detection.DETECTOR_KEYS)
     rep.table("detection_best", detection.capability_table(metrics, pods, chosen),
               f"Per variant, the best detector per folds, feature set and noise level, and the reference, at a "
               f"target false-alarm rate of {alpha:.0%}: balanced accuracy, realised false-alarm and detection "
               "rates on the test runs, ROC AUC, a90 and a90/95 [mm].")
-    rep.figure("pod", pod_figure(chosen, pods, curves),
-               f"Probability of detection against crack depth at a target false-alarm rate of {alpha:.0%}, one row "
-               "per variant: fraction of test windows detected at each depth (points), the fitted hit/miss POD "
-               "curve (logit in ln depth, solid), its lower 95 % confidence band (dotted: the upper bound on the "
-               "depth a_p for each POD p), a90 (dashed) and a90/95 (triangle).")
     rep.figure("roc", roc_figure(detections, chosen, alphas),
                "ROC curves of the same detectors, one row per variant, test windows of every fold pooled; dashed "
                "lines at the target false-alarm rates.")

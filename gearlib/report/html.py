@@ -79,7 +79,8 @@ class HtmlReport:
 
     def table(self, name: str, df: pd.DataFrame, caption: str, index: bool = False,
               collapsed: bool = False) -> None:
-        """Add ``df`` as an HTML table under ``id="table-<name>"`` (folded if ``collapsed``)."""
+        """Add ``df`` as an HTML table under ``id="table-<name>"`` (folded if ``collapsed``), in a box
+        that scrolls sideways if the table is wider than the page."""
         if name in self.tables:
             raise ValueError(f"table {name!r} is already in the report")
         self.tables[name] = df
@@ -87,6 +88,8 @@ class HtmlReport:
                           na_rep="—", escape=True)
         body = body.replace("<table", f'<table id="table-{name}"', 1)
         body = body.replace(">", f"><caption>{html.escape(caption)}</caption>", 1)
+        # a table wider than the page scrolls inside its box instead of running off the page
+        body = f'<div class="table-scroll">{body}</div>'
         if collapsed:
             body = (f"<details><summary>{html.escape(caption)} ({len(df)} rows)</summary>{body}"
                     "</details>")
