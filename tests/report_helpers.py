@@ -184,7 +184,7 @@ def synthetic_readings() -> pd.DataFrame:
 
 
 def synthetic_fem() -> tuple[pd.DataFrame, pd.DataFrame]:
-    """A `gearlib.physics.fem.pem_fem_comparison` summary and curves of made-up numbers (layout only)."""
+    """A `gearlib.physics.fem.comparison.pem_fem_comparison` summary and curves of made-up numbers (layout only)."""
     models = ("pem:half_thickness", "pem:crack_tip", "fem")
     summary = pd.DataFrame([{"crack_depth_mm": q, "model": m, "max_pair_drop_pct": q * (i + 1),
                              "max_pair_drop_at_s_minus_pitch_mm": 3.7 if m != "fem" else 0.24,

@@ -154,7 +154,7 @@ def tacho_windows(pulse_times_s: np.ndarray, n_samples: int, fs_hz: float, revol
     Parameters
     ----------
     pulse_times_s : ndarray
-        Pulse times [s] from the record's first sample (:func:`gearlib.signals.tachometer.pulse_times_s`).
+        Pulse times [s] from the record's first sample (:func:`gearlib.signals.tacho_pulses.pulse_times_s`).
     n_samples : int
         Length of the record.
     fs_hz : float

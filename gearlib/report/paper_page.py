@@ -89,7 +89,7 @@ def paper_report(
         Mesh stiffness under each reading of the crack point g
         (`gearlib.physics.g_readings.g_reading_comparison`).
     fem_summary, fem_curves : DataFrame
-        The crack model against finite elements (`gearlib.physics.fem.pem_fem_comparison`).
+        The crack model against finite elements (`gearlib.physics.fem.comparison.pem_fem_comparison`).
     """
 
     gp = config["gear_pair"]

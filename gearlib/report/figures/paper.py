@@ -111,7 +111,7 @@ def fem_crack_figure(curves: pd.DataFrame) -> Figure:
     Parameters
     ----------
     curves : DataFrame
-        `gearlib.physics.fem.pem_fem_comparison` curves: ``crack_depth_mm``, ``model``,
+        `gearlib.physics.fem.comparison.pem_fem_comparison` curves: ``crack_depth_mm``, ``model``,
         ``s_minus_pitch_mm``, ``added_compliance_m_per_N``.
     """
     depths = sorted(curves["crack_depth_mm"].unique())
