@@ -181,7 +181,7 @@ def format_benchmark(result: dict) -> str:
 
 # A job of the workflow in a fresh interpreter, timing its phases: the wall time since the parent
 # spawned it and this process's CPU time (all threads) at each mark. Stage "runs" is the workflow's
-# job (gearlib.data.dataset.write_runs: every run of a crack depth, signals then features); "simulate"
+# job (gearlib.data.jobs.write_runs: every run of a crack depth, signals then features); "simulate"
 # and "features" are the two jobs per grid point the workflow ran before.
 _JOB_SCRIPT = r"""
 import json, resource, sys, time
@@ -197,12 +197,15 @@ job = json.load(open(sys.argv[1]))
 config, stage = job["config"], job["stage"]
 import numpy as np
 import pandas as pd
-import gearlib.data.dataset, gearlib.core.io
+import gearlib.core.io
 if stage != "features":
     import scipy.signal  # the anti-alias filter's, imported at the first run
     import gearlib.dynamics.simulate, gearlib.dynamics.variation
 if stage != "simulate":
     import gearlib.signals.features  # the condition indicators', imported at the first run
+    import gearlib.data.runs
+if stage == "runs":
+    import gearlib.data.jobs
 mark("imports")
 if stage != "features":
     from gearlib.dynamics.model import build_model
@@ -220,8 +223,8 @@ else:
 mark("read")
 runs = [(T, n, r) for _, T, n, r, _ in job["runs"]]
 if stage == "runs":
-    for _ in gearlib.data.dataset.write_runs(config, config, table, q, runs, job["signals"], job["features"],
-                                        job["windows"], job["threads"]):
+    for _ in gearlib.data.jobs.write_runs(config, config, table, q, runs, job["signals"], job["features"],
+                                          job["windows"], job["threads"]):
         pass
 elif stage == "simulate":
     from gearlib.core.channels import channel_unit
@@ -231,7 +234,7 @@ elif stage == "simulate":
                                  units={c: channel_unit(c) for c in signals.columns})
 else:
     for paths in zip(job["signals"], job["features"], job["windows"]):
-        gearlib.data.dataset.write_run_tables(*paths, config)
+        gearlib.data.runs.write_run_tables(*paths, config)
 mark("work")
 print(json.dumps(marks))
 """
@@ -242,7 +245,7 @@ STARTUP_PHASES = ("interpreter", "snakemake_preamble", "imports", "kernel_load")
 
 def _job_runs(config: dict, crack_depth_mm: float, points) -> list[tuple]:
     """The workflow's runs (q, T_p, speed, specimen, recorded duration) at ``points`` of one crack depth."""
-    from gearlib.data.dataset import recorded_duration_s
+    from gearlib.signals.windows import recorded_duration_s
     from gearlib.signals.sensor import sensor_config
 
     f, fs = config["features"], config["simulation"]["fs_hz"]

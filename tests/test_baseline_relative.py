@@ -16,7 +16,7 @@ import pytest
 
 from gearlib.signals import condition_indicators as ci
 from gearlib.dynamics import variation
-from gearlib.data.dataset import hunting_phase, recorded_duration_s, window_starts
+from gearlib.signals.windows import hunting_phase, recorded_duration_s, window_starts
 from gearlib.signals.features import baseline_window
 from gearlib.physics.mesh_stiffness import stiffness_table_from_config
 from gearlib.core.parameters import load_config, variant_config

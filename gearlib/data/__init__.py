@@ -1,1 +1,2 @@
-"""The published dataset: its tables, card and descriptors, and the Parquet files with metadata."""
+"""The published dataset: its columns (schema), one run's tables (runs), the simulate job's driver (jobs),
+the assembled tables (assembly), their descriptors (descriptors) and the dataset card (card)."""

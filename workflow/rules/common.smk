@@ -4,7 +4,7 @@ import itertools
 import pandas as pd
 from snakemake.utils import Paramspace
 
-from gearlib.data.dataset import recorded_duration_s, window_starts
+from gearlib.signals.windows import recorded_duration_s, window_starts
 from gearlib.core.channels import DEFAULT_CHANNELS
 from gearlib.signals.housing import check_resonances
 from gearlib.core.parameters import ParameterError, variant_config
@@ -31,7 +31,7 @@ def check_config(config):
 
 def check_record(config, tachometer=False):
     """The record each simulate job asks for must hold every window (with the tachometer the
-    windows of gearlib.data.dataset.tacho_windows, which the duration provides for)."""
+    windows of gearlib.signals.windows.tacho_windows, which the duration provides for)."""
     fs = config["simulation"]["fs_hz"]
     f = config["features"]
     for speed in config["grid"]["speed_rpm"]:

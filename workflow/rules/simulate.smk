@@ -1,6 +1,6 @@
 # Every run of one variant and crack depth in one job: its time response (on the job's threads,
 # gearlib.dynamics.variation.simulate_runs), then its windows, sensor noise and condition indicators
-# (gearlib.data.dataset.write_run_tables). The runs share the crack depth's stiffness table, and
+# (gearlib.data.runs.write_run_tables). The runs share the crack depth's stiffness table, and
 # together they outweigh the job's start-up (Python, imports, numba's cache: `gearlib bench
 # --pipeline`). One signals, features and windows file per run.
 
@@ -36,7 +36,7 @@ rule simulate:
 # The baseline records of a variant (baseline.enabled): for each specimen and operating point a
 # healthy run of its own (own torque and noise draws), recorded "before" the monitored history
 # and never a row of the dataset; data/features/{variant}/baseline/... holds what the monitored
-# runs of that specimen and point are compared with (gearlib.data.dataset.baseline_record). One job per
+# runs of that specimen and point are compared with (gearlib.data.runs.baseline_record). One job per
 # variant, as a rule of its own so the simulate rule's outputs stay one pattern: every simulate
 # job of the variant, q = 0 included, reads them. The job computes the healthy stiffness table
 # itself (under a second, the same function and bytes as data/stiffness/crack_0.0mm.parquet):

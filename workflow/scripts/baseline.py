@@ -5,7 +5,7 @@ import time
 
 sys.stderr = open(snakemake.log[0], "w", buffering=1)
 
-from gearlib.data.dataset import write_baselines
+from gearlib.data.jobs import write_baselines
 from gearlib.physics.mesh_stiffness import stiffness_table_from_config
 
 start = time.perf_counter()

@@ -6,7 +6,7 @@ sys.stderr = open(snakemake.log[0], "w", buffering=1)
 
 from pathlib import Path
 
-from gearlib.data.dataset import build_dataset
+from gearlib.data.assembly import build_dataset
 
 paths = build_dataset(snakemake.input.features, snakemake.input.windows,
                       Path(snakemake.output[0]).parent, snakemake.params.config)

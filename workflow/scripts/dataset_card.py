@@ -6,7 +6,7 @@ sys.stderr = open(snakemake.log[0], "w", buffering=1)
 
 from pathlib import Path
 
-from gearlib.data.dataset import write_card
+from gearlib.publish.card import write_card
 
 paths = write_card(Path(snakemake.output.card).parent, snakemake.params.config,
                    snakemake.input.detection_metrics, snakemake.input.pod, snakemake.params.benchmark)

@@ -7,7 +7,7 @@ sys.stderr = open(snakemake.log[0], "w", buffering=1)
 
 import pandas as pd
 
-from gearlib.data.dataset import write_runs
+from gearlib.data.jobs import write_runs
 
 start = time.perf_counter()
 table = pd.read_parquet(snakemake.input.stiffness)

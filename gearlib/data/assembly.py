@@ -1,0 +1,96 @@
+"""Dataset assembly: the published tables from every run's features and windows files.
+
+The per-run files of the workflow's simulate jobs are concatenated, sorted, labelled
+(:func:`gearlib.data.runs.with_labels`) and written as ``features.parquet`` and
+``windows.parquet``, with ``runs.parquet``: one row per run from the files' metadata, with its
+specimen's physical variation. The card and the descriptors are written after the benchmark
+(:func:`gearlib.publish.card.write_card`).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any, Sequence
+
+import numpy as np
+import pandas as pd
+
+from gearlib.core.io import package_versions, read_metadata, write_parquet
+from gearlib.data.runs import run_key, with_labels
+from gearlib.data.schema import (WINDOW_UNITS, error_columns, factor_column, feature_units, run_units,
+                                 window_write_options)
+from gearlib.signals.features import FEATURE_NAMES
+
+
+def _read_runs(feature_paths: Sequence[str | Path]) -> tuple[pd.DataFrame, dict[str, str]]:
+    """One row per run from the features files' metadata, and the channels' units."""
+    rows, channel_units = [], {}
+    for path in feature_paths:
+        meta = read_metadata(path)
+        run, variation = meta["run"], meta["variation"]
+        channel_units.update(meta.get("channel_units", {}))
+        rows.append({
+            "run_id": run_key(run),
+            "variant": str(run["variant"]),
+            "crack_depth_mm": float(run["crack_depth_mm"]),
+            "input_torque_Nm": float(run["input_torque_Nm"]),
+            "speed_rpm": float(run["speed_rpm"]),
+            "specimen": int(run["specimen"]),
+            "applied_input_torque_Nm": float(meta["applied_input_torque_Nm"]),
+            "applied_load_torque_Nm": float(meta["applied_load_torque_Nm"]),
+            **error_columns(variation["errors"]),
+            "static_error_rms_m": float(variation["static_error_rms_m"]),
+            **{factor_column(k): float(v) for k, v in sorted({**variation["stiffness_factors"],
+                                                               **variation["damping_factors"]}.items())},
+            "fs_hz": float(run["fs_hz"]),
+            "dt_s": float(meta["dt_s"]),
+        })
+    runs = pd.DataFrame(rows).astype({"specimen": "int32"})
+    return runs.sort_values(["variant", "crack_depth_mm", "input_torque_Nm", "speed_rpm", "specimen"],
+                            kind="mergesort", ignore_index=True), channel_units
+
+
+_SORT = ["variant", "crack_depth_mm", "input_torque_Nm", "speed_rpm", "specimen", "snr_db", "channel", "window_id"]
+
+
+def build_dataset(feature_paths: Sequence[str | Path], window_paths: Sequence[str | Path],
+                  out_dir: str | Path, config: dict[str, Any]) -> dict[str, Path]:
+    """Assemble the published tables from the per-run features and windows files.
+
+    The card and the two descriptors, which report the benchmark of these tables, are written
+    after it by :func:`gearlib.publish.card.write_card`.
+
+    Parameters
+    ----------
+    feature_paths, window_paths : sequence of path
+        Per-run files written by the workflow's simulate rule (same order).
+    out_dir : path
+        Destination folder; it receives ``features.parquet``, ``windows.parquet`` and
+        ``runs.parquet`` (each atomically).
+    config : dict
+        The configuration the runs were made with.
+
+    Returns
+    -------
+    dict
+        Table name (:data:`gearlib.data.schema.TABLES`) -> path.
+    """
+    out = Path(out_dir)
+    runs, channel_units = _read_runs(feature_paths)
+    crack_depths = config["grid"]["crack_depth_mm"]
+    tables = {}
+    for name, files in (("features", feature_paths), ("windows", window_paths)):
+        df = pd.concat([pd.read_parquet(p) for p in files], ignore_index=True)
+        tables[name] = with_labels(df.sort_values(_SORT, kind="mergesort", ignore_index=True), crack_depths)
+    features, windows = tables["features"], tables["windows"]
+    numeric = features[list(FEATURE_NAMES) + ["snr_db"]].to_numpy(dtype=float)
+    if not np.isfinite(numeric).all():
+        raise ValueError("features contain NaN or infinite values")
+    provenance = {"config": config, "channel_units": channel_units, "package_versions": package_versions()}
+    return {
+        "features": write_parquet(features, out / "features.parquet", provenance, feature_units()),
+        "windows": write_parquet(windows, out / "windows.parquet", provenance, WINDOW_UNITS,
+                                 window_write_options(windows)),
+        "runs": write_parquet(runs, out / "runs.parquet", provenance, run_units(runs)),
+    }
+

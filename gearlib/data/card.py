@@ -1,0 +1,101 @@
+"""The dataset card (``README.md`` of the dataset): its context, rendered from ``templates/dataset_card.md.j2``.
+
+The card's prose is the template; :func:`dataset_card` gathers what it shows: the numbers of
+the tables, the configuration's values and the rows of its tables (rendered with
+:func:`gearlib.core.templates.markdown_table`). The Hugging Face front matter that opens the
+file is :func:`gearlib.data.descriptors.card_front_matter`; what the benchmark found is given
+(:func:`gearlib.publish.card.benchmark_findings`), since the card is written after the benchmark.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import pandas as pd
+import yaml
+
+from gearlib import __version__
+from gearlib.core.channels import channel_description
+from gearlib.core.io import package_versions
+from gearlib.core.templates import render
+from gearlib.data.runs import labels
+from gearlib.data.schema import KEY_DESCRIPTIONS, KEY_UNITS, run_units
+from gearlib.signals.features import BASELINE_FEATURE_DESCRIPTIONS, BASELINE_FEATURE_UNITS, FEATURE_NAMES, FEATURE_UNITS
+from gearlib.signals.sensor import describe, sensor_config
+
+
+def _size(nbytes: int) -> str:
+    """A file size in the card's unit: ``1.2 MB``."""
+    return f"{nbytes / 1e6:.1f} MB"
+
+
+def errors_description(errors: dict[str, Any]) -> str:
+    """Plain words for a variant's ``errors`` section (the dataset card's variants table)."""
+    if errors["model"] == "ideal":
+        return (f"idealised: one profile offset per pinion tooth, normal with standard deviation "
+                f"{errors['tooth_error_std_m']} m, zero mean over the teeth, applied as a displacement "
+                "excitation along the line of action weighted by the stiffness of the pairs in contact; "
+                "none on the gear, no runout. Far below real manufacturing errors (a micrometre or "
+                "more), which would hide the small signature of a pitch-circle crack in this model "
+                "(numbers in the `gearlib.dynamics.variation` documentation)")
+    if errors["model"] == "iso1328":
+        return (f"real gears at ISO 1328-1:2013 flank tolerance class {errors['grade']}: single pitch, profile "
+                "slope and profile form deviations of every tooth of both gears and the runout (eccentricity) "
+                f"of both, each normal with its tolerance at {errors['tolerance_sigmas']} standard deviations "
+                "(gearlib.physics.gear_errors gives the tolerances and distributions); the mesh excitation spans the "
+                "hunting period lcm(z1, z2) / z1 pinion revolutions. The drawn sizes of every specimen are in "
+                "`runs.parquet`")
+    raise ValueError(f"errors.model = {errors['model']!r} has no description")
+
+
+def dataset_card(features: pd.DataFrame, windows: pd.DataFrame, runs: pd.DataFrame,
+                 config: dict[str, Any], channel_units: dict[str, str], sizes: dict[str, int],
+                 findings: str) -> str:
+    """The dataset card (``README.md``): content, what the benchmark found, columns and units,
+    parameters, how it was made.
+
+    ``windows`` needs ``speed_rpm`` and ``samples``; ``sizes`` gives the bytes of the
+    ``features``, ``windows`` and ``runs`` files; ``findings`` is
+    :func:`gearlib.publish.card.benchmark_findings`.
+    """
+    ds, grid, feat, spec = config["dataset"], config["grid"], config["features"], config["specimens"]
+    variants = config["variant_sections"]
+    g = config["gear_pair"]
+    channels = list(dict.fromkeys(features["channel"]))
+    label_rows = [(index, name, q) for q, (index, name) in labels(grid["crack_depth_mm"]).items()]
+    lengths = windows.groupby("speed_rpm")["samples"].first().map(len)
+    shaft_rows = [(f"`{f}`", config["pinion_shaft"][f], config["gear_shaft"][f]) for f in config["pinion_shaft"]]
+    run_columns = ", ".join(f"`{c}`" + (f" [{u}]" if (u := run_units(runs).get(c)) else "") for c in runs.columns)
+    # the baseline records' section, in a dataset built with them
+    on = [v for v in variants if variants[v].get("baseline", {}).get("enabled", True)]
+    changes = [n for n in BASELINE_FEATURE_UNITS if n.startswith("delta_")]
+    return render(
+        "dataset_card.md.j2",
+        version=__version__, config=config, ds=ds, grid=grid, feat=feat, spec=spec, variants=variants,
+        channels=channels, findings=findings,
+        rows={"features": len(features), "windows": len(windows), "runs": len(runs)},
+        sizes={name: _size(sizes[name]) for name in ("features", "windows", "runs")},
+        variant_names=", ".join(f"`{v}`" for v in variants),
+        load_torques=", ".join(f"{v * g['teeth_gear'] / g['teeth_pinion']:g}" for v in grid["input_torque_Nm"]),
+        key_rows=[(f"`{k}`", KEY_UNITS[k] or "—", KEY_DESCRIPTIONS[k]) for k in KEY_UNITS],
+        feature_rows=[(f"`{n}`", FEATURE_UNITS[n]) for n in FEATURE_NAMES],
+        baseline_variants=", ".join(f"`{v}`" for v in on) if "baseline_id" in features.columns else None,
+        baseline_rows=[(f"`{n}`", BASELINE_FEATURE_UNITS[n], BASELINE_FEATURE_DESCRIPTIONS[n])
+                       for n in BASELINE_FEATURE_UNITS if n not in changes],
+        baseline_changes=len(changes),
+        run_columns=run_columns,
+        channel_rows=[(f"`{c}`", channel_units.get(c, "?"), channel_description(c)) for c in channels],
+        gear_rows=[(f"`{k}`", v) for k, v in g.items()],
+        g_reading=config["crack"].get("g_reading", "n/a"),
+        stiffness_method=config["stiffness"].get("method", "pem"),
+        disk_rows=[(i + 1, m, j) for i, (m, j) in enumerate(zip(config["disks"]["mass_kg"],
+                                                                 config["disks"]["inertia_kg_m2"]))],
+        shaft_rows=shaft_rows,
+        variant_rows=[(f"`{name}`", sections.get("purpose", ""), errors_description(sections["errors"]))
+                      for name, sections in variants.items()],
+        window_lengths=", ".join(f"{speed:g} rpm: {n} samples" for speed, n in lengths.items()),
+        sensor_paths={name: describe(sensor_config(sections)) for name, sections in variants.items()},
+        label_rows=label_rows,
+        version_rows=list(package_versions().items()),
+        config_yaml=yaml.safe_dump(config, sort_keys=False, allow_unicode=True).rstrip(),
+    )

@@ -1,0 +1,121 @@
+"""The simulate job's driver: simulate the runs of one crack depth (or the baseline records) and write their files.
+
+The workflow's simulate and baseline jobs: the runs are integrated a few at a time
+(:func:`gearlib.dynamics.variation.simulate_runs`), each one's signals file written, then its
+features and windows (:func:`gearlib.data.runs.write_run_tables`) or its baseline record
+(:func:`gearlib.data.runs.baseline_record`) made from the written file, as a separate job would.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any, Sequence
+
+import pandas as pd
+
+from gearlib.core.channels import channel_unit
+from gearlib.core.io import read_metadata, read_units, write_parquet
+from gearlib.data.runs import baseline_id, baseline_record, run_id, write_run_tables
+from gearlib.data.schema import baseline_record_units
+from gearlib.dynamics.simulate import SimulationDiverged
+from gearlib.dynamics.variation import simulate_runs
+from gearlib.signals.sensor import sensor_config
+from gearlib.signals.windows import recorded_duration_s
+
+
+def _simulated(simulation_config: dict[str, Any], stiffness_table: pd.DataFrame, crack_depth_mm: float,
+               runs: Sequence[tuple[float, float, int]], signal_paths: Sequence[str | Path], threads: int,
+               baseline: bool = False):
+    """Simulate ``runs`` (T_p, speed, specimen) and write each signals file: yields ``(run id, path)``."""
+    f, fs = simulation_config["features"], simulation_config["simulation"]["fs_hz"]
+    tacho = sensor_config(simulation_config).tachometer
+    full = [(crack_depth_mm, float(T), float(n), int(r),
+             recorded_duration_s(fs, float(n), f["revolutions_per_window"], f["windows_per_run"], tacho), baseline)
+            for T, n, r in runs]
+    results = simulate_runs(simulation_config, stiffness_table, full, threads)
+    variant = simulation_config["variant"]
+    for run, signals_path in zip(full, signal_paths, strict=True):
+        rid = baseline_id(variant, *run[1:4]) if baseline else run_id(variant, *run[:4])
+        try:
+            signals, metadata = next(results)
+        except SimulationDiverged as err:
+            raise SimulationDiverged(f"run {rid}: {err}") from err
+        write_parquet(signals, signals_path, metadata=metadata, units={c: channel_unit(c) for c in signals.columns})
+        yield rid, signals_path
+
+
+def write_runs(simulation_config: dict[str, Any], features_config: dict[str, Any], stiffness_table: pd.DataFrame,
+               crack_depth_mm: float, runs: Sequence[tuple[float, float, int]], signal_paths: Sequence[str | Path],
+               feature_paths: Sequence[str | Path], window_paths: Sequence[str | Path], threads: int = 1,
+               baseline_paths: Sequence[str | Path] | None = None):
+    """Simulate runs of one crack depth and write each one's signals, features and windows files.
+
+    The workflow's job: the runs are integrated ``threads`` at a time
+    (:func:`gearlib.dynamics.variation.simulate_runs`); each run's features and windows come from its
+    written signals file (:func:`gearlib.data.runs.write_run_tables`), as they would in a separate job.
+
+    Parameters
+    ----------
+    simulation_config : dict
+        A variant's configuration: the physics sections, ``seed``, ``specimens``, ``errors``,
+        ``variant`` and ``features`` (recorded whole in each
+        signals file's metadata, so nothing else belongs in it).
+    features_config : dict
+        ``gear_pair``, ``seed``, ``features`` and ``dataset.window_dtype``.
+    stiffness_table : DataFrame
+        Mesh stiffness over one pinion revolution at ``crack_depth_mm`` [mm].
+    runs : sequence of (float, float, int)
+        Nominal input torque T_p [N·m], speed [rpm] and specimen of each run.
+    signal_paths, feature_paths, window_paths : sequence of path
+        The three files of each run, in the order of ``runs``.
+    threads : int
+        Runs integrated at once.
+    baseline_paths : sequence of path, optional
+        The baseline record of each run's specimen and operating point (:func:`write_baselines`),
+        in the order of ``runs``: the runs get the baseline-relative features.
+
+    Yields
+    ------
+    (str, int)
+        Each run's :func:`gearlib.data.runs.run_id` and feature rows, once its files are written.
+
+    Raises
+    ------
+    gearlib.dynamics.simulate.SimulationDiverged
+        If a run blows up; the message names the run.
+    """
+    if not len(runs) == len(signal_paths) == len(feature_paths) == len(window_paths) \
+            or (baseline_paths is not None and len(baseline_paths) != len(runs)):
+        raise ValueError(f"{len(runs)} runs need as many signal, feature, window (and baseline) paths")
+    baselines = baseline_paths if baseline_paths is not None else [None] * len(runs)
+    written = _simulated(simulation_config, stiffness_table, crack_depth_mm, runs, signal_paths, threads)
+    for (rid, signals_path), features_path, windows_path, baseline_path in zip(written, feature_paths, window_paths,
+                                                                               baselines):
+        yield rid, write_run_tables(signals_path, features_path, windows_path, features_config, baseline_path)
+
+
+def write_baselines(simulation_config: dict[str, Any], features_config: dict[str, Any], stiffness_table: pd.DataFrame,
+                    runs: Sequence[tuple[float, float, int]], signal_paths: Sequence[str | Path],
+                    record_paths: Sequence[str | Path], threads: int = 1):
+    """Simulate the baseline record of each specimen and operating point, and write its signals
+    and its :func:`gearlib.data.runs.baseline_record`.
+
+    A baseline is a healthy run (``stiffness_table`` must be the healthy one) of its own, as a
+    monitoring system records a gearbox before it watches it: the specimen's errors and scatter,
+    but its own torque draw and sensor noise (:data:`gearlib.core.seeds.BASELINE_KEY`). It is never
+    a row of the published tables. Arguments as :func:`write_runs` (``record_paths`` in place of
+    the features and windows files); yields each record's
+    :func:`gearlib.data.runs.baseline_id` and rows.
+    """
+    if not len(runs) == len(signal_paths) == len(record_paths):
+        raise ValueError(f"{len(runs)} baseline runs need as many signal and record paths")
+    for (rid, signals_path), record_path in zip(
+            _simulated(simulation_config, stiffness_table, 0.0, runs, signal_paths, threads, baseline=True),
+            record_paths):
+        meta = read_metadata(signals_path)
+        record = baseline_record(pd.read_parquet(signals_path), meta["run"], features_config)
+        provenance = {"run": meta["run"], "variation": meta["variation"],
+                      "applied_input_torque_Nm": meta["input_torque_Nm"],
+                      "channel_units": {c: u for c, u in read_units(signals_path).items() if c != "time_s"}}
+        write_parquet(record, record_path, metadata=provenance, units=baseline_record_units())
+        yield rid, len(record)

@@ -1,0 +1,231 @@
+"""The published tables' columns: units and descriptions of every column, and the fields rendered from them.
+
+Three tables are published (:data:`TABLES`): ``features`` and ``windows`` share the key
+columns (:data:`KEY_UNITS`, :data:`KEY_DESCRIPTIONS`), ``runs`` holds one row per run with its
+specimen's drawn variation. :func:`table_fields` joins a stored table's Parquet schema with these
+units and descriptions; the three descriptions of the dataset (``datapackage.json``,
+``croissant.json`` and the card's front matter, :mod:`gearlib.data.descriptors`) are rendered
+from it.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any, Iterable
+
+import numpy as np
+import pandas as pd
+import pyarrow as pa
+
+from gearlib.signals.features import (BASELINE_FEATURE_DESCRIPTIONS, BASELINE_FEATURE_UNITS, FEATURE_NAMES,
+                                      FEATURE_UNITS)
+
+#: Key columns shared by the features and the windows tables, with their units.
+KEY_UNITS: dict[str, str] = {
+    "run_id": "",
+    "window_id": "1",
+    "variant": "",
+    "crack_depth_mm": "mm",
+    "input_torque_Nm": "N·m",
+    "speed_rpm": "rpm",
+    "specimen": "1",
+    "snr_db": "dB",
+    "channel": "",
+    "label": "1",
+    "label_name": "",
+}
+
+KEY_DESCRIPTIONS: dict[str, str] = {
+    "run_id": "run identifier: variant, grid point and specimen (<variant>-q<mm>-T<N·m>-n<rpm>-s<specimen>)",
+    "window_id": "index of the window within its run (0 = earliest)",
+    "variant": "dataset variant (config/variants/<variant>.yaml): which gear errors the specimens carry",
+    "crack_depth_mm": "crack depth q at the pinion's pitch circle (0 = healthy)",
+    "input_torque_Nm": "nominal input torque T_p of the grid point (the run's drawn torque is in runs.parquet)",
+    "speed_rpm": "pinion speed n_p",
+    "specimen": "specimen (gear pair) index: the same specimen at every crack depth, torque and speed",
+    "snr_db": "signal-to-noise ratio of the added sensor noise",
+    "channel": "signal channel (see the dataset card)",
+    "label": "class index: crack depths of the grid in ascending order, 0 = healthy",
+    "label_name": "class name: healthy or crack_<q>mm",
+}
+
+
+def feature_units() -> dict[str, str]:
+    """Units of the features table's columns (keys, ``baseline_id``, then
+    :data:`gearlib.signals.features.FEATURE_UNITS` and
+    :data:`gearlib.signals.features.BASELINE_FEATURE_UNITS`)."""
+    return {**KEY_UNITS, "baseline_id": "", **{name: FEATURE_UNITS[name] for name in FEATURE_NAMES},
+            **BASELINE_FEATURE_UNITS}
+
+
+BASELINE_RECORD_UNITS: dict[str, str] = {
+    "run_id": "", "input_torque_Nm": "N·m", "speed_rpm": "rpm", "specimen": "1", "snr_db": "dB", "channel": "",
+    "window_id": "1", "hunting_phase": "revolutions", "difference_variance": "[x]^2", "tsa": "[x]",
+}
+"""Units of a baseline record's columns besides the indicators ([x]: the channel's unit)."""
+
+
+def baseline_record_units() -> dict[str, str]:
+    """Units of a baseline record's columns (:func:`gearlib.data.runs.baseline_record`)."""
+    return {**BASELINE_RECORD_UNITS, **FEATURE_UNITS}
+
+
+def window_write_options(windows: pd.DataFrame) -> dict[str, Any]:
+    """Parquet options for a windows table: no dictionary for the samples.
+
+    Noisy samples are nearly all distinct, so a dictionary only adds an index to each value
+    (about 6 instead of 4 bytes per float32).
+    """
+    return {"use_dictionary": [c for c in windows.columns if c != "samples"]}
+
+
+WINDOW_UNITS: dict[str, str] = {
+    **KEY_UNITS,
+    "start_sample": "1",
+    "start_time_s": "s",
+    "fs_hz": "Hz",
+    "tacho_pulses_s": "s",
+    "samples": "unit of the channel (see channel_units)",
+}
+
+WINDOW_DESCRIPTIONS: dict[str, str] = {
+    "start_sample": "first sample of the window in the run's recorded signal",
+    "start_time_s": "simulation time of the window's first sample",
+    "fs_hz": "sampling rate",
+    "tacho_pulses_s": "times of the tacho pulses that bound the window's revolutions, from its first sample, "
+                      "with the pulses before and after where recorded (sensor.tachometer only; the TSA "
+                      "is driven by them)",
+}
+
+
+_GEARS = ("pinion", "gear")
+_ERROR_SIZES = {
+    "single_pitch_max_m": "largest single pitch deviation |f_pt| (on the reference circle, eccentricity included)",
+    "cumulative_pitch_m": "total cumulative pitch deviation F_p (on the reference circle, eccentricity included)",
+    "profile_slope_max_m": "largest profile slope deviation |f_Ha|",
+    "profile_form_max_m": "largest profile form deviation f_fa",
+    "total_profile_max_m": "largest total profile deviation F_a",
+    "runout_m": "radial runout F_r = 2 x eccentricity",
+}
+_ERROR_LISTS = {
+    "flank_position_m": "drawn flank position (pitch) deviation of each tooth along the line of action",
+    "profile_slope_m": "drawn profile slope deviation f_Ha of each tooth",
+    "profile_form_m": "drawn signed profile form deviation f_fa of each tooth",
+}
+
+
+def error_columns(errors: dict[str, Any]) -> dict[str, Any]:
+    """The runs table's columns of a specimen's drawn errors (:meth:`gearlib.physics.gear_errors.PairErrors.summary`)."""
+    out: dict[str, Any] = {"errors_model": str(errors["model"]), "errors_grade": int(errors["grade"] or 0)}
+    for gear in _GEARS:
+        out.update({f"{gear}_{name}": float(errors[f"{gear}_sizes_m"][name]) for name in _ERROR_SIZES})
+        out.update({f"{gear}_{name}": np.asarray(errors[f"{gear}_{name}"], dtype=float) for name in _ERROR_LISTS})
+    return out
+
+
+def factor_column(key: str) -> str:
+    """``pinion_shaft.bearing_stiffness_N_per_m`` -> ``factor_pinion_shaft_bearing_stiffness``."""
+    shaft, field = key.split(".")
+    return "factor_" + shaft + "_" + "_".join(field.split("_")[:2])
+
+
+RUN_UNITS = {
+    "run_id": "", "variant": "", "crack_depth_mm": "mm", "input_torque_Nm": "N·m", "speed_rpm": "rpm", "specimen": "1",
+    "applied_input_torque_Nm": "N·m", "applied_load_torque_Nm": "N·m", "errors_model": "", "errors_grade": "1",
+    **{f"{gear}_{name}": "m" for gear in _GEARS for name in (*_ERROR_SIZES, *_ERROR_LISTS)},
+    "static_error_rms_m": "m", "fs_hz": "Hz", "dt_s": "s",
+}
+
+
+def run_units(columns: Iterable[str]) -> dict[str, str]:
+    """Units of the runs table's ``columns`` (a DataFrame will do): :data:`RUN_UNITS`, ``1`` for the factors."""
+    return {**RUN_UNITS, **{c: "1" for c in columns if c.startswith("factor_")}}
+
+
+RUN_DESCRIPTIONS = {
+    "applied_input_torque_Nm": "input torque T_p the run was simulated with (nominal times the drawn factor)",
+    "applied_load_torque_Nm": "load torque T_e = T_p z2 / z1 the run was simulated with",
+    "errors_model": "the specimen's gear errors model (gearlib.physics.gear_errors: ideal or iso1328)",
+    "errors_grade": "ISO 1328-1:2013 flank tolerance class the errors were drawn at (0: none, the ideal model)",
+    **{f"{gear}_{name}": f"{gear}: {text}" for gear in _GEARS for name, text in _ERROR_SIZES.items()},
+    **{f"{gear}_{name}": f"{gear}: {text}, teeth 0..z-1 (pinion tooth 0 is the cracked one)"
+       for gear in _GEARS for name, text in _ERROR_LISTS.items()},
+    "static_error_rms_m": "standard deviation of the static transmission error over its period (one hunting period)",
+    "fs_hz": "sampling rate of the signals",
+    "dt_s": "integration time step",
+}
+
+TABLES: dict[str, str] = {
+    "features": "condition indicators, one row per window, channel and noise level",
+    "windows": "the noisy windows themselves, one row per window, channel and noise level",
+    "runs": "one row per simulated run: variant, grid point, specimen and its drawn physical variation",
+}
+"""The published tables (file ``<name>.parquet``) and what one row is."""
+
+PRIMARY_KEYS: dict[str, list[str]] = {
+    "features": ["run_id", "window_id", "channel", "snr_db"],
+    "windows": ["run_id", "window_id", "channel", "snr_db"],
+    "runs": ["run_id"],
+}
+
+LABEL = "label"
+"""The classification target: crack-depth class (``crack_depth_mm`` is the regression target)."""
+
+
+@dataclass(frozen=True)
+class Field:
+    """One column of a published table.
+
+    Attributes
+    ----------
+    name : str
+    arrow_type : pyarrow.DataType
+        Its type as stored in the Parquet file.
+    unit : str
+        Its unit (``1`` dimensionless, empty for text).
+    description : str
+    """
+
+    name: str
+    arrow_type: pa.DataType
+    unit: str
+    description: str
+
+
+BASELINE_ID_DESCRIPTION = ("the baseline record the row's baseline-relative features were computed against: a "
+                           "healthy run of the same specimen at the same operating point with its own torque and "
+                           "noise draws (<variant>-baseline-T<N·m>-n<rpm>-s<specimen>), never itself a row")
+BASELINE_NULL = "; null in a variant built without baselines (baseline.enabled: false)"
+
+
+def table_fields(table: str, schema: pa.Schema, config: dict[str, Any]) -> list[Field]:
+    """The fields of one published table, from its stored Parquet ``schema``.
+
+    The units and descriptions come from :data:`KEY_UNITS`, :data:`KEY_DESCRIPTIONS`,
+    :data:`WINDOW_UNITS`, :data:`WINDOW_DESCRIPTIONS`, :data:`RUN_UNITS`,
+    :data:`RUN_DESCRIPTIONS` and :mod:`gearlib.signals.features`; every rendering of the dataset's
+    structure (:func:`gearlib.data.descriptors.table_schema`, :func:`gearlib.data.descriptors.croissant`,
+    :func:`gearlib.data.descriptors.card_front_matter`) is built from these fields. A column without a
+    description is an error, so none can go unexplained.
+    """
+    if table == "features":
+        units = feature_units()
+        descriptions = {**KEY_DESCRIPTIONS, "baseline_id": BASELINE_ID_DESCRIPTION,
+                        **{n: f"condition indicator {n} of the window" for n in FEATURE_NAMES},
+                        **{n: d + BASELINE_NULL for n, d in BASELINE_FEATURE_DESCRIPTIONS.items()}}
+    elif table == "windows":
+        units = WINDOW_UNITS
+        descriptions = {**KEY_DESCRIPTIONS, **WINDOW_DESCRIPTIONS,
+                        "samples": f"the noisy window ({config['dataset']['window_dtype']}), unit of the channel"}
+    elif table == "runs":
+        units = run_units(schema.names)
+        descriptions = {**KEY_DESCRIPTIONS, **RUN_DESCRIPTIONS,
+                        **{c: "drawn multiplier of the " + c.removeprefix("factor_").replace("_", " ")
+                           for c in schema.names if c.startswith("factor_")}}
+    else:
+        raise ValueError(f"table = {table!r} must be one of {list(TABLES)}")
+    missing = [n for n in schema.names if n not in descriptions]
+    if missing:
+        raise ValueError(f"columns {missing} of the {table} table have no description")
+    return [Field(f.name, f.type, units.get(f.name, ""), descriptions[f.name]) for f in schema]
+

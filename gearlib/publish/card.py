@@ -1,0 +1,97 @@
+"""The published dataset's card and descriptors, written after the benchmark of its tables.
+
+The card (:func:`gearlib.data.card.dataset_card`) reports what gearlib's benchmark found on
+exactly these tables (:func:`benchmark_findings`, from :mod:`gearlib.ml.detection`), so it is
+written after the benchmark, with the two descriptors (:mod:`gearlib.data.descriptors`) that
+give its sha256.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+import pandas as pd
+
+from gearlib.core.io import atomic_path, read_metadata, sha256
+from gearlib.data.card import dataset_card
+from gearlib.data.descriptors import card_front_matter, croissant, datapackage
+from gearlib.data.schema import TABLES
+from gearlib.ml.detection import DetectionConfig, detection_markdown
+from gearlib.signals.features import FEATURE_NAMES
+
+
+def benchmark_findings(features_path: str | Path, detection_metrics_path: str | Path, pod_path: str | Path,
+                       benchmark: dict[str, Any]) -> str:
+    """The card's section on what the benchmark of these tables found.
+
+    The detection-capability tables of the benchmark's ``summary.md``
+    (:func:`gearlib.ml.detection.detection_markdown`), one heading level down.
+
+    Raises
+    ------
+    ValueError
+        If the detection tables were computed on another ``features.parquet`` (their recorded
+        sha256 differs).
+    """
+    digest = sha256(features_path)
+    for path in (detection_metrics_path, pod_path):
+        recorded = read_metadata(path).get("dataset_sha256")
+        if recorded != digest:
+            raise ValueError(f"{path} is the benchmark of features.parquet sha256 {recorded}, not of "
+                             f"{features_path} ({digest}): rerun the benchmark")
+    det = DetectionConfig.from_dict(benchmark.get("detection"), FEATURE_NAMES)
+    section = detection_markdown(pd.read_parquet(detection_metrics_path), pd.read_parquet(pod_path),
+                                 min(det.false_alarm_rates), det.reference, level=3)
+    return "\n".join([
+        "## What the benchmark found",
+        "",
+        f"gearlib's benchmark (`gearlib.ml.detection`, settings under `benchmark` in the configuration "
+        f"below: {benchmark.get('outer_folds', 5)} outer folds by run, seed {benchmark.get('seed', 0)}) "
+        "on exactly these tables; every classifier score is in `data/benchmark/summary.md` and "
+        "`reports/benchmark.html` of the run that made them.",
+        "",
+        section.rstrip(),
+        "",
+    ])
+
+
+def write_card(out_dir: str | Path, config: dict[str, Any], detection_metrics_path: str | Path,
+               pod_path: str | Path, benchmark: dict[str, Any]) -> dict[str, Path]:
+    """Write the card ``README.md`` (Hugging Face front matter), ``croissant.json`` and
+    ``datapackage.json`` (last, with the sha256 of every other file) of the tables in ``out_dir``.
+
+    Parameters
+    ----------
+    out_dir : path
+        The folder :func:`gearlib.data.assembly.build_dataset` wrote.
+    config : dict
+        The configuration the tables were made with (as given to :func:`gearlib.data.assembly.build_dataset`).
+    detection_metrics_path, pod_path : path
+        The benchmark's ``detection_metrics.parquet`` and ``pod.parquet`` of these tables
+        (:func:`benchmark_findings`).
+    benchmark : dict
+        The ``benchmark`` section of the configuration.
+
+    Returns
+    -------
+    dict
+        Name -> path of each file: the tables, ``card``, ``croissant``, ``datapackage``.
+    """
+    out = Path(out_dir)
+    paths = {name: out / f"{name}.parquet" for name in TABLES}
+    findings = benchmark_findings(paths["features"], detection_metrics_path, pod_path, benchmark)
+    features, runs = pd.read_parquet(paths["features"]), pd.read_parquet(paths["runs"])
+    windows = pd.read_parquet(paths["windows"], columns=["speed_rpm", "samples"])
+    card = card_front_matter(paths, config) + dataset_card(
+        features, windows, runs, {**config, "benchmark": benchmark}, read_metadata(paths["features"])["channel_units"],
+        {name: path.stat().st_size for name, path in paths.items()}, findings)
+    with atomic_path(out / "README.md") as tmp:
+        tmp.write_text(card, encoding="utf-8")
+    paths["card"] = out / "README.md"
+    for name, file, describe in (("croissant", "croissant.json", croissant), ("datapackage", "datapackage.json", datapackage)):
+        with atomic_path(out / file) as tmp:
+            tmp.write_text(json.dumps(describe(paths, config), indent=2, ensure_ascii=False) + "\n", encoding="utf-8")
+        paths[name] = out / file
+    return paths

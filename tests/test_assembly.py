@@ -1,0 +1,109 @@
+"""Tests of gearlib.data.assembly: the published tables from the per-run files.
+
+The per-run files come from synthetic signals (tests/test_runs.py), written by
+gearlib.data.runs.write_run_tables as the workflow's jobs write them.
+"""
+
+import duckdb
+import numpy as np
+import pandas as pd
+import polars as pl
+import pyarrow as pa
+import pyarrow.parquet as pq
+import pytest
+
+from gearlib.core.channels import channel_unit
+from gearlib.core.io import read_metadata, read_units, write_parquet
+from gearlib.core.parameters import GearPair
+from gearlib.data.assembly import build_dataset
+from gearlib.data.runs import write_run_tables
+from gearlib.physics.gear_errors import draw_ideal, draw_iso1328
+from gearlib.signals.features import FEATURE_NAMES
+from gearlib.signals.windows import recorded_duration_s
+from test_runs import FS, _run, config, synthetic_signals  # noqa: F401 (config: a fixture)
+
+GEARS = GearPair.default()
+ERRORS = {"idealised": draw_ideal(np.random.SeedSequence(1), GEARS, 1e-8).summary(GEARS),
+          "realistic": draw_iso1328(np.random.SeedSequence(2), GEARS, 5).summary(GEARS)}
+
+
+def _write_runs(tmp_path, config, runs):
+    feature_paths, window_paths = [], []
+    for i, run in enumerate(runs):
+        duration = recorded_duration_s(FS, run["speed_rpm"], 1, 3)
+        signals = synthetic_signals(run["speed_rpm"], duration, crack_pulse=run["crack_depth_mm"])
+        sig = tmp_path / f"signals_{i}.parquet"
+        meta = {"run": run, "variation": {"errors": ERRORS[run["variant"]], "static_error_rms_m": 1e-6,
+                                          "stiffness_factors": {"a.k": 1.01},
+                                          "damping_factors": {"a.c": 0.99}},
+                "input_torque_Nm": 40.4, "load_torque_Nm": 101.0, "dt_s": 5e-7}
+        write_parquet(signals, sig, meta, {c: channel_unit(c) for c in signals.columns})
+        feature_paths.append(tmp_path / f"f_{i}.parquet")
+        window_paths.append(tmp_path / f"w_{i}.parquet")
+        write_run_tables(sig, feature_paths[-1], window_paths[-1], config)
+    return feature_paths, window_paths
+
+
+def grid_runs(config):
+    """Eight runs: two crack depths and two speeds of a realistic and an idealised specimen."""
+    config["grid"] = {"crack_depth_mm": [0.0, 0.5], "input_torque_Nm": [40.0], "speed_rpm": [1000.0, 1500.0]}
+    return [_run(q, s, speed, v) for q in (0.5, 0.0) for speed in (1500.0, 1000.0)
+            for v, s in (("realistic", 0), ("idealised", 1))]
+
+
+@pytest.fixture
+def tables(tmp_path, config):
+    """The three published tables of :func:`grid_runs` and the configuration."""
+    runs = grid_runs(config)
+    f, w = _write_runs(tmp_path, config, runs)
+    return build_dataset(f, w, tmp_path / "dataset", config), config
+
+
+def test_build_dataset_tables_units_and_labels(tables):
+    paths, config = tables
+    features = pd.read_parquet(paths["features"])
+    assert len(features) == 8 * 3 * 2 * 2
+    # sorted by variant, then crack depth
+    assert features["variant"].tolist() == ["idealised"] * 48 + ["realistic"] * 48
+    assert features["label"].tolist() == ([0] * 24 + [1] * 24) * 2
+    assert set(features.loc[features["crack_depth_mm"] == 0.0, "label_name"]) == {"healthy"}
+    units = read_units(paths["features"])
+    assert units["crack_depth_mm"] == "mm" and units["snr_db"] == "dB"
+    assert all(name in units for name in FEATURE_NAMES)
+    meta = read_metadata(paths["features"])
+    assert meta["channel_units"] == {"acc_y2": "m/s^2", "dte": "m"}
+    assert meta["config"]["grid"] == config["grid"]
+    windows = pd.read_parquet(paths["windows"])
+    pd.testing.assert_frame_equal(windows[["run_id", "window_id", "channel", "snr_db"]],
+                                  features[["run_id", "window_id", "channel", "snr_db"]])
+    runs = pd.read_parquet(paths["runs"])
+    assert len(runs) == 8 and runs["run_id"].is_unique
+    assert runs["run_id"].iloc[0] == "idealised-q0.0-T40.0-n1000.0-s1"
+    assert runs[["variant", "specimen"]].value_counts().to_dict() == {("idealised", 1): 4, ("realistic", 0): 4}
+    realistic = runs[runs["variant"] == "realistic"].iloc[0]
+    assert realistic["errors_model"] == "iso1328" and realistic["errors_grade"] == 5
+    assert len(realistic["gear_flank_position_m"]) == 90 and 0 < realistic["gear_runout_m"] < 18e-6
+    assert read_units(paths["runs"])["pinion_cumulative_pitch_m"] == "m"
+
+
+def test_windows_stored_as_plain_float32(tables):
+    paths, _ = tables
+    assert pq.read_schema(paths["windows"]).field("samples").type == pa.list_(pa.float32())
+    meta = pq.read_metadata(paths["windows"])
+    column = [meta.row_group(0).column(i) for i in range(meta.num_columns)
+              if meta.row_group(0).column(i).path_in_schema == "samples.list.element"][0]
+    n_values = sum(len(w) for w in pd.read_parquet(paths["windows"])["samples"])
+    assert column.total_uncompressed_size < 4.1 * n_values  # 4 bytes a sample, no dictionary index
+
+
+def test_dataset_readable_by_every_reader(tables):
+    paths, _ = tables
+    for name in ("features", "windows", "runs"):
+        path = str(paths[name])
+        n = pq.read_metadata(path).num_rows
+        assert len(pd.read_parquet(path)) == n
+        assert pl.read_parquet(path).height == n
+        assert duckdb.sql(f"SELECT count(*) FROM '{path}'").fetchall()[0][0] == n
+    lengths = duckdb.sql(f"SELECT DISTINCT len(samples) FROM '{paths['windows']}' ORDER BY 1").fetchall()
+    assert lengths == [(800,), (1200,)]  # one revolution at 1500 and at 1000 rpm
+
