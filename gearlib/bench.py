@@ -27,13 +27,13 @@ from scipy.integrate import solve_ivp
 
 from gearlib.core.io import write_parquet
 from gearlib.core.parameters import System, load_config, variant_config
-from gearlib.data.dataset import recorded_duration_s
 from gearlib.dynamics import _kernels
 from gearlib.dynamics.model import DOF_NAMES, N_DOF, build_model
 from gearlib.dynamics.simulate import integrate, simulate, step_for_output
 from gearlib.dynamics.variation import simulate_runs, simulate_specimen
 from gearlib.physics.stiffness_table import stiffness_table_from_config
 from gearlib.sensors.path import sensor_config
+from gearlib.signals.windows import recorded_duration_s
 
 _RTOLS = (1e-6, 3e-7, 1e-7, 3e-8, 1e-8, 3e-9, 1e-9, 3e-10, 1e-10)
 _STATE_CHANNELS = tuple(f"disp_{d}" for d in DOF_NAMES) + tuple(f"vel_{d}" for d in DOF_NAMES)
@@ -185,7 +185,7 @@ def format_benchmark(result: dict) -> str:
 
 # A job of the workflow in a fresh interpreter, timing its phases: the wall time since the parent
 # spawned it and this process's CPU time (all threads) at each mark. Stage "runs" is the workflow's
-# job (gearlib.data.dataset.write_runs: every run of a crack depth, signals then features); "simulate"
+# job (gearlib.data.jobs.write_runs: every run of a crack depth, signals then features); "simulate"
 # and "features" are the two jobs per grid point the workflow ran before.
 _JOB_SCRIPT = r"""
 import json, resource, sys, time
@@ -201,12 +201,15 @@ job = json.load(open(sys.argv[1]))
 config, stage = job["config"], job["stage"]
 import numpy as np
 import pandas as pd
-import gearlib.data.dataset, gearlib.core.io
+import gearlib.core.io
 if stage != "features":
     import scipy.signal  # the anti-alias filter's, imported at the first run
     import gearlib.dynamics.simulate, gearlib.dynamics.variation
 if stage != "simulate":
     import gearlib.signals.features  # the condition indicators', imported at the first run
+    import gearlib.data.runs
+if stage == "runs":
+    import gearlib.data.jobs
 mark("imports")
 if stage != "features":
     from gearlib.dynamics.model import build_model
@@ -224,8 +227,8 @@ else:
 mark("read")
 runs = [(T, n, r) for _, T, n, r, _ in job["runs"]]
 if stage == "runs":
-    for _ in gearlib.data.dataset.write_runs(config, config, table, q, runs, job["signals"], job["features"],
-                                        job["windows"], job["threads"]):
+    for _ in gearlib.data.jobs.write_runs(config, config, table, q, runs, job["signals"], job["features"],
+                                          job["windows"], job["threads"]):
         pass
 elif stage == "simulate":
     from gearlib.core.channels import channel_unit
@@ -235,7 +238,7 @@ elif stage == "simulate":
                                  units={c: channel_unit(c) for c in signals.columns})
 else:
     for paths in zip(job["signals"], job["features"], job["windows"]):
-        gearlib.data.dataset.write_run_tables(*paths, config)
+        gearlib.data.runs.write_run_tables(*paths, config)
 mark("work")
 print(json.dumps(marks))
 """
