@@ -1,6 +1,8 @@
 # gearlib workflow: mesh stiffness -> simulations and features -> dataset -> benchmark -> reports.
 # Run: snakemake --cores 2 (default grid) or --configfile config/test.yaml (tiny CI grid).
-from snakemake.utils import min_version, validate
+from snakemake.utils import min_version
+
+from gearlib.core.parameters import validate_config
 
 min_version("9.0")
 
@@ -8,8 +10,9 @@ min_version("9.0")
 configfile: "config/config.yaml"
 
 
-# Fill defaults and stop on a bad value before any job is scheduled.
-validate(config, "workflow/schemas/config.schema.yaml")
+# Stop on a bad value before any job is scheduled: the library's check (workflow/schemas/config.schema.yaml),
+# the one load_config and the command line run. The schema fills nothing: config/config.yaml holds every default.
+validate_config(config)
 
 
 report: "workflow/report/workflow.rst"

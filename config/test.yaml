@@ -33,25 +33,33 @@ benchmark:
     regression:
       random_forest: {model__n_estimators: [20], model__min_samples_leaf: [1, 4]}
       spectrum_linear: {pca__n_components: [5], model__alpha: [1.0]}
+  # A list replaces the default's whole: each experiment states every key. The three [all] are one
+  # list (&all, *all), which the dataset card's YAML writes once and refers to (&id001, *id001).
   experiments:
     - name: models
       tasks: [detection, severity, regression]
       models: [dummy, linear, knn, svm_rbf, random_forest, hist_gb, spectrum_linear]
       protocols: [group_by_run]
+      channel_sets: &all [all]
+      noise_levels: clean
     - name: protocols
       tasks: [detection, regression]
       models: [dummy, linear, random_forest]
       protocols: [random_window, leave_one_speed_out, leave_one_load_out]
+      channel_sets: *all
+      noise_levels: clean
     - name: noise
       tasks: [detection]
       models: [dummy, linear]
       protocols: [group_by_run, train_clean_test_noisy]
       noise_levels: all
+      channel_sets: *all
     - name: channels
       tasks: [detection]
       models: [linear]
       protocols: [group_by_run]
       channel_sets: [each]
+      noise_levels: clean
   detection:
     one_class: [mahalanobis, isolation_forest, one_class_svm, elliptic_envelope]
     one_class_channel_sets: [all]

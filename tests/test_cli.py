@@ -62,13 +62,37 @@ def test_a_crack_just_short_of_the_closed_form_limit_is_accepted(tmp_path, capsy
 
 
 def test_a_bad_value_from_the_config_keeps_the_library_message(tmp_path, capsys):
-    """Only a value the user gave by a flag is re-expressed; one from --config is named as the config names it."""
+    """Only a value the user gave by a flag is re-expressed; one from --config is named as the config names it
+    (by its key path: load_config checks the file against the workflow's schema before any work)."""
     cfg = tmp_path / "c.yaml"
     cfg.write_text("simulation:\n  fs_hz: 0.0\n")
     out = tmp_path / "out.parquet"
     assert main([*_simulate_args(), "--config", str(cfg), "--out", str(out)]) == 2
-    assert capsys.readouterr().err == "gearlib simulate: error: fs_hz = 0.0 Hz is outside the allowed range (0, 1e+08] Hz\n"
+    assert capsys.readouterr().err == ("gearlib simulate: error: simulation.fs_hz = 0.0 is outside the allowed "
+                                       "range [1000, 1e+06]\n")
     assert not out.exists()
+
+
+@pytest.mark.parametrize("command", [["stiffness", "--crack-depth", "0.5"], _simulate_args(), ["modes"]])
+@pytest.mark.parametrize(
+    ("overlay", "expected"),
+    [
+        ("stiffness:\n  quadrature_nodes: 1\n", "stiffness.quadrature_nodes = 1 is outside the allowed range [2, 200]"),
+        ("grid:\n  speed_rpm: [10.0]\n", "grid.speed_rpm[0] = 10.0 is outside the allowed range [60, 30000]"),
+        ("specimens:\n  count: 2.5\n", "specimens.count: 2.5 is not of type 'integer'"),
+    ],
+)
+def test_the_command_line_refuses_a_config_the_workflow_refuses(tmp_path, capsys, command, overlay, expected):
+    """A value the schema refuses, even in a section the command does not read (the grid, the specimens):
+    exit status 2, the key and its bound named, nothing written."""
+    cfg = tmp_path / "c.yaml"
+    cfg.write_text(overlay)
+    out = tmp_path / "out.parquet"
+    argv = [*command, "--config", str(cfg)] + (["--out", str(out)] if command[0] != "modes" else [])
+    assert main(argv) == 2
+    captured = capsys.readouterr()
+    assert captured.err == f"gearlib {command[0]}: error: {expected}\n" and captured.out == ""
+    assert sorted(tmp_path.iterdir()) == [cfg]
 
 
 def test_a_reader_that_leaves_early_gets_no_traceback():

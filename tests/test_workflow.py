@@ -248,12 +248,14 @@ def test_schema_rejects_out_of_range_values(test_config, section, key, value, me
     assert key in str(err.value)
 
 
-def test_schema_fills_defaults_of_missing_workflow_keys(test_config):
-    from snakemake.utils import validate
+def test_the_default_config_fills_missing_workflow_keys(tmp_path):
+    """config/config.yaml is the one place of defaults (the schema fills nothing): a file laid over it
+    keeps every key it omits, in the workflow (Snakemake's configfile) and in load_config alike."""
+    from gearlib.core.parameters import load_config
 
-    partial = {k: v for k, v in test_config.items() if k not in ("seed", "dataset")}
-    partial["specimens"] = {"count": 2}
-    validate(partial, str(SCHEMA))
+    user = tmp_path / "partial.yaml"
+    user.write_text("specimens:\n  count: 2\n")
+    partial = load_config(user)
     assert partial["seed"] == 20261213 and partial["dataset"]["license"] == "CC-BY-4.0"
     assert partial["specimens"]["torque_scatter_rel"] == 0.02
 
@@ -275,15 +277,15 @@ def test_variant_schema_checks_the_variant_sections(test_config):
             validate({**merged, "errors": {**merged["errors"], **errors}}, str(VARIANT_SCHEMA))
     with pytest.raises(WorkflowError, match="'grade' is a required property"):
         validate({**merged, "errors": {"model": "iso1328", "tolerance_sigmas": 3.0}}, str(VARIANT_SCHEMA))
-    partial = {**merged, "errors": {"tooth_error_std_m": 1e-8}}
-    validate(partial, str(VARIANT_SCHEMA))
-    assert partial["errors"]["model"] == "ideal"
+    # nothing fills a variant's own sections: an errors section without its model is refused
+    with pytest.raises(WorkflowError, match="'model' is a required property"):
+        validate({**merged, "errors": {"tooth_error_std_m": 1e-8}}, str(VARIANT_SCHEMA))
 
 
 @pytest.mark.parametrize(
     ("override", "message"),
     [
-        ({"grid": {"speed_rpm": [10.0]}}, "minimum of 60"),
+        ({"grid": {"speed_rpm": [10.0]}}, "grid.speed_rpm[0] = 10.0 is outside the allowed range [60, 30000]"),
         ({"stiffness": {"positions_per_revolution": 3601}}, "multiple of gear_pair.teeth_pinion"),
         ({"variants": ["idealised", "perfect"]}, "variant = 'perfect' is not one of the variants"),
         ({"variants": ["idealised", "realistic"], "benchmark": {"classifier_variant": "perfect"}},
@@ -304,28 +306,6 @@ def test_lint_clean():
     proc = subprocess.run([sys.executable, "-m", "snakemake", "--lint"], cwd=ROOT, capture_output=True, text=True)
     assert proc.returncode == 0, proc.stdout + proc.stderr
     assert "Congratulations" in proc.stdout + proc.stderr
-
-
-def test_schema_defaults_agree_with_the_default_config():
-    """config/config.yaml is the single source of defaults: the schema's may not drift from it."""
-    schema = yaml.safe_load(SCHEMA.read_text())
-    with open(ROOT / "config" / "config.yaml") as fh:
-        defaults = yaml.safe_load(fh)
-    checked = 0
-
-    def walk(props, values, path):
-        nonlocal checked
-        for key, sub in props.items():
-            if key not in values:
-                continue
-            if "default" in sub and sub["default"] != {}:
-                assert values[key] == sub["default"], f"{path}{key}: config {values[key]!r}, schema {sub['default']!r}"
-                checked += 1
-            if "properties" in sub and isinstance(values[key], dict):
-                walk(sub["properties"], values[key], f"{path}{key}.")
-
-    walk(schema["properties"], defaults, "")
-    assert checked >= 20
 
 
 @pytest.mark.parametrize("page, kind", [("paper", "PAPER"), ("dataset", "DATASET"), ("benchmark", "BENCHMARK")])

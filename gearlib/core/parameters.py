@@ -1,21 +1,27 @@
 """Model parameters as frozen dataclasses, loaded from the one configuration file.
 
 Every quantity is in SI units; the paper's symbol is given in each field's description.
-``load_config`` reads ``config/config.yaml`` (or a user file laid over it), and the
-``from_config`` constructors turn the relevant section into validated parameters; the
-dataclasses hold no defaults of their own, so the configuration stays their one source
-(``GearPair.default()`` and ``System.default()`` build the default machine).
+``load_config`` reads ``config/config.yaml`` (or a user file laid over it) and checks it against
+the workflow's JSON Schema (``workflow/schemas/config.schema.yaml``), so the library, the command
+line and the workflow refuse the same values; ``variant_config`` lays a dataset variant over it
+and checks that against the variant schema too. The schemas hold no defaults: ``config.yaml``
+is the one place of them. The ``from_config`` constructors turn the relevant section into
+validated parameters; the dataclasses hold no defaults of their own, so the configuration stays
+their one source (``GearPair.default()`` and ``System.default()`` build the default machine).
 """
 
 from __future__ import annotations
 
 import copy
+import functools
 import math
 from dataclasses import dataclass, fields
 from pathlib import Path
 from typing import Any
 
 import yaml
+from jsonschema import Draft202012Validator
+from jsonschema.exceptions import ValidationError, best_match
 
 
 @dataclass(frozen=True)
@@ -87,7 +93,7 @@ def _merge(base: dict, override: dict) -> dict:
 
 
 def load_config(path: str | Path | None = None) -> dict[str, Any]:
-    """Load the configuration.
+    """Load the configuration and check it against the schema.
 
     Parameters
     ----------
@@ -99,6 +105,12 @@ def load_config(path: str | Path | None = None) -> dict[str, Any]:
     -------
     dict
         The merged configuration.
+
+    Raises
+    ------
+    ParameterError
+        If the file does not exist or holds no mapping, or if the merged configuration breaks
+        the schema (:func:`validate_config`: the message names the key and its bound).
     """
     with open(_default_config_path()) as fh:
         config = yaml.safe_load(fh)
@@ -111,7 +123,78 @@ def load_config(path: str | Path | None = None) -> dict[str, Any]:
         if not isinstance(user, dict):
             raise ParameterError(f"config file {str(path)!r} must hold a mapping of sections")
         config = _merge(config, user)
+    validate_config(config)
     return config
+
+
+SCHEMAS = {"config": "config.schema.yaml", "variant": "variant.schema.yaml"}
+"""The JSON Schemas (Draft 2020-12) of a configuration and of a dataset variant's sections, by kind."""
+
+
+def _schema_path(filename: str) -> Path:
+    """A packaged schema (wheel install) or the repository's ``workflow/schemas`` (editable install)."""
+    packaged = Path(__file__).with_name("schemas") / filename
+    if packaged.is_file():
+        return packaged
+    return Path(__file__).resolve().parents[2] / "workflow" / "schemas" / filename
+
+
+@functools.cache
+def _validator(kind: str) -> Draft202012Validator:
+    """The validator of schema ``kind`` (:data:`SCHEMAS`), read once per process."""
+    with open(_schema_path(SCHEMAS[kind])) as fh:
+        return Draft202012Validator(yaml.safe_load(fh))
+
+
+def validate_config(config: dict[str, Any], variant: bool = False) -> None:
+    """Check a configuration against the schema before any work (the schemas fill nothing).
+
+    Parameters
+    ----------
+    config : dict
+        A merged configuration (:func:`load_config`, or the workflow's ``config``).
+    variant : bool
+        Also check the sections of a dataset variant (``variant``, ``purpose``, ``errors``,
+        ``sensor``, ``baseline``) against ``variant.schema.yaml`` (:func:`variant_config`).
+
+    Raises
+    ------
+    ParameterError
+        At the first break of the schema (the most relevant, :func:`jsonschema.exceptions.best_match`):
+        the message names the key path (``simulation.fs_hz``, ``grid.speed_rpm[0]``) and the bound
+        or the allowed values; a range error also carries its parts (``name`` is the key path).
+    """
+    for kind in ("config", "variant") if variant else ("config",):
+        error = best_match(_validator(kind).iter_errors(config))
+        if error is not None:
+            raise _schema_error(error)
+
+
+def _key_path(parts) -> str:
+    """``simulation.fs_hz``, ``grid.speed_rpm[0]``: the path of a value in the configuration."""
+    out = ""
+    for part in parts:
+        out += f"[{part}]" if isinstance(part, int) else (f".{part}" if out else str(part))
+    return out
+
+
+def _schema_error(error: ValidationError) -> ParameterError:
+    """The schema break ``error`` as a ParameterError that names the key path: a range as ``check_range``
+    says it (with its parts), a missing key by its path, anything else in jsonschema's words."""
+    path = _key_path(error.absolute_path)
+    at, rule, schema, value = path or "the configuration", error.validator, error.schema, error.instance
+    if rule in ("minimum", "maximum", "exclusiveMinimum", "exclusiveMaximum"):
+        allowed = Interval(schema.get("minimum", schema.get("exclusiveMinimum")),
+                           schema.get("maximum", schema.get("exclusiveMaximum")),
+                           "exclusiveMinimum" in schema, "exclusiveMaximum" in schema)
+        return ParameterError(f"{at} = {value!r} is outside the allowed range {allowed.format()}",
+                              name=path, value=float(value), allowed=allowed)
+    if rule == "required":
+        missing = [f"{path}.{k}" if path else k for k in schema["required"] if k not in value]
+        listed = missing[0] if len(missing) == 1 else f"{', '.join(missing[:-1])} and {missing[-1]}"
+        return ParameterError(f"{listed} {'is' if len(missing) == 1 else 'are'} missing", name=missing[0])
+    key = "the key " if "propertyNames" in error.absolute_schema_path else ""  # a key of the mapping at path is wrong
+    return ParameterError(f"{at}: {key}{error.message}", name=path or None)
 
 
 def _default_variants_dir() -> Path:
@@ -126,8 +209,11 @@ def variant_config(config: dict[str, Any], name: str, directory: str | Path | No
     """The configuration with dataset variant ``name`` laid over it.
 
     A variant (``config/variants/<name>.yaml``) holds only the sections that differ between the
-    datasets of one run (``errors``, ...); the result also records its name under ``variant``.
-    Library functions take this merged configuration; nothing else reads variant files.
+    datasets of one run: all of its own (``purpose``, ``errors``, ``sensor``, ``baseline``, which
+    ``config/config.yaml`` does not hold), and any other section it changes; the sections it
+    omits are the configuration's. The result also records its name under ``variant``, and is
+    checked against both schemas (:func:`validate_config`). Library functions take this merged
+    configuration; nothing else reads variant files.
 
     Parameters
     ----------
@@ -147,8 +233,9 @@ def variant_config(config: dict[str, Any], name: str, directory: str | Path | No
     Raises
     ------
     ParameterError
-        If no file of that name exists (the message lists the allowed names) or it does not
-        hold a mapping of sections.
+        If no file of that name exists (the message lists the allowed names), it does not hold
+        a mapping of sections, or the merged configuration breaks a schema (the message names
+        the variant and the key).
     """
     folder = Path(directory) if directory is not None else _default_variants_dir()
     allowed = sorted(p.stem for p in folder.glob("*.yaml"))
@@ -159,7 +246,13 @@ def variant_config(config: dict[str, Any], name: str, directory: str | Path | No
     if not isinstance(sections, dict) or "variant" in sections:
         raise ParameterError(f"variant file {str(folder / f'{name}.yaml')!r} must hold a mapping of "
                              "sections (and no 'variant' key: the file name is the variant's name)")
-    return {**_merge(config, sections), "variant": name}
+    merged = {**_merge(config, sections), "variant": name}
+    try:
+        validate_config(merged, variant=True)
+    except ParameterError as err:
+        raise ParameterError(f"variant {name!r}: {err}", name=err.name, value=err.value,
+                             allowed=err.allowed) from None
+    return merged
 
 
 def check_range(

@@ -307,7 +307,7 @@ def draw_errors(seed_sequence: np.random.SeedSequence, errors: dict[str, Any], g
     if model == "ideal":
         return draw_ideal(seed_sequence, gears, errors["tooth_error_std_m"])
     if model == "iso1328":
-        return draw_iso1328(seed_sequence, gears, errors["grade"], errors.get("tolerance_sigmas", 3.0))
+        return draw_iso1328(seed_sequence, gears, errors["grade"], errors["tolerance_sigmas"])
     raise ParameterError(f"errors.model = {model!r} is not one of {list(ERROR_MODELS)}")
 
 

@@ -56,19 +56,18 @@ check_config(config)
 
 
 def variant_configs(config):
-    """Each variant's configuration (config/variants/<name>.yaml laid over the config), its
-    sections checked and their defaults filled by workflow/schemas/variant.schema.yaml."""
+    """Each variant's configuration (config/variants/<name>.yaml laid over the config), checked by
+    variant_config against workflow/schemas/variant.schema.yaml (and config.schema.yaml)."""
     out = {}
     for name in config["variants"]:
         merged = variant_config(config, name, "config/variants")
-        validate(merged, "../schemas/variant.schema.yaml")
         check_sensor(merged)
         out[name] = merged
     return out
 
 
 def variant_sections(config):
-    """The sections each variant sets (as checked, defaults filled): what differs between the datasets."""
+    """The sections each variant sets (as checked): what differs between the datasets."""
     return {name: {k: v for k, v in merged.items() if k != "variant" and config.get(k) != v}
             for name, merged in VARIANT_CONFIGS.items()}
 
@@ -76,7 +75,7 @@ def variant_sections(config):
 VARIANT_CONFIGS = variant_configs(config)
 
 # After the variants' own checks: the classifier experiments' variant must be one of them.
-CLASSIFIER_VARIANT = config["benchmark"].get("classifier_variant")
+CLASSIFIER_VARIANT = config["benchmark"]["classifier_variant"]
 if len(config["variants"]) > 1 and CLASSIFIER_VARIANT not in config["variants"]:  # as gearlib.ml.classifier_variant_of
     raise ParameterError(f"benchmark.classifier_variant = {CLASSIFIER_VARIANT!r} must be one of variants = "
                          f"{config['variants']} (the classifier experiments run on one variant)")

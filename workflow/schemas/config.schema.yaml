@@ -2,7 +2,10 @@ $schema: "https://json-schema.org/draft/2020-12/schema"
 description: >
   gearlib workflow configuration (config/config.yaml, optionally overlaid by --configfile).
   SI units unless the key's name says otherwise. Ranges match gearlib.core.parameters' checks.
-  `default:` values fill keys missing from the config when snakemake.utils.validate runs.
+  No defaults here: config/config.yaml holds every key and is the one place of defaults (a file
+  laid over it changes only the keys it gives, and a list, such as benchmark.experiments, whole).
+  gearlib.core.parameters.validate_config checks the merged configuration against this schema for
+  the library and the command line (load_config) and for the workflow (Snakefile) alike.
 type: object
 
 $defs:
@@ -67,12 +70,11 @@ properties:
 
   crack:
     type: object
-    default: {}
     additionalProperties: false
     properties:
-      angle_deg: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 90, default: 45.0,
+      angle_deg: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 90,
                   description: "crack angle alpha [deg]"}
-      g_reading: {type: string, enum: [half_thickness, crack_tip], default: half_thickness,
+      g_reading: {type: string, enum: [half_thickness, crack_tip],
                   description: "placement of the crack's point g (gearlib.physics.crack)"}
 
   disks:
@@ -88,78 +90,72 @@ properties:
 
   operating_point:
     type: object
-    default: {}
     additionalProperties: false
     properties:
-      input_torque_Nm: {type: number, exclusiveMinimum: 0, maximum: 10000, default: 40.0,
+      input_torque_Nm: {type: number, exclusiveMinimum: 0, maximum: 10000,
                         description: "T_p [N·m]"}
-      speed_rpm: {type: number, exclusiveMinimum: 0, maximum: 30000, default: 1000.0,
+      speed_rpm: {type: number, exclusiveMinimum: 0, maximum: 30000,
                   description: "pinion speed n_p [rpm]"}
 
   stiffness:
     type: object
-    default: {}
     additionalProperties: false
     properties:
-      positions_per_revolution: {type: integer, minimum: 36, maximum: 360000, default: 3600,
+      positions_per_revolution: {type: integer, minimum: 36, maximum: 360000,
                                  description: "pinion-angle samples per revolution (a multiple of z1)"}
-      bore_radius_pinion_m: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.010,
+      bore_radius_pinion_m: {type: number, exclusiveMinimum: 0, maximum: 1,
                              description: "bore radius r_int of the pinion body [m]"}
-      bore_radius_gear_m: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.020,
+      bore_radius_gear_m: {type: number, exclusiveMinimum: 0, maximum: 1,
                            description: "bore radius r_int of the gear body [m]"}
-      quadrature_nodes: {type: integer, minimum: 2, maximum: 200, default: 16,
+      quadrature_nodes: {type: integer, minimum: 2, maximum: 200,
                          description: "Gauss-Legendre nodes per smooth piece of the tooth"}
-      method: {type: string, enum: [pem, fem], default: pem,
+      method: {type: string, enum: [pem, fem],
                description: "crack model of the cracked pair: pem (the paper's narrowed section) or fem
                              (the healthy PEM pair plus the finite-element added compliance, gearlib.physics.fem)"}
 
   fem:
     type: object
-    default: {}
     additionalProperties: false
     description: "finite-element crack model (gearlib.physics.fem)"
     properties:
-      teeth_each_side: {type: integer, minimum: 1, maximum: 4, default: 1,
+      teeth_each_side: {type: integer, minimum: 1, maximum: 4,
                         description: "healthy teeth on each side of the cracked tooth in the sector"}
-      size_far_m: {type: number, minimum: 1.0e-7, maximum: 1.0e-2, default: 2.4e-4,
+      size_far_m: {type: number, minimum: 1.0e-7, maximum: 1.0e-2,
                    description: "element size away from the flank and the crack [m]"}
-      size_flank_m: {type: number, minimum: 1.0e-7, maximum: 1.0e-2, default: 1.8e-5,
+      size_flank_m: {type: number, minimum: 1.0e-7, maximum: 1.0e-2,
                      description: "element size on the loaded flank [m]"}
-      size_crack_m: {type: number, minimum: 1.0e-7, maximum: 1.0e-2, default: 1.2e-5,
+      size_crack_m: {type: number, minimum: 1.0e-7, maximum: 1.0e-2,
                      description: "element size along the crack faces [m]"}
-      size_crack_tip_m: {type: number, minimum: 1.0e-7, maximum: 1.0e-2, default: 3.0e-6,
+      size_crack_tip_m: {type: number, minimum: 1.0e-7, maximum: 1.0e-2,
                          description: "element size at the crack tip [m]"}
       crack_face_friction:
         oneOf: [{type: number, minimum: 0, maximum: 100}, {type: string, enum: [stuck]}]
-        default: 0.0
         description: "Coulomb coefficient of the crack faces (0 frictionless), or stuck (no slip where closed)"
-      path_samples: {type: integer, minimum: 2, maximum: 2000, default: 30,
+      path_samples: {type: integer, minimum: 2, maximum: 2000,
                      description: "load positions spread evenly over the path of contact"}
-      mouth_samples: {type: integer, minimum: 0, maximum: 2000, default: 40,
+      mouth_samples: {type: integer, minimum: 0, maximum: 2000,
                       description: "extra load positions near the pitch point (the crack mouth)"}
-      mouth_window_m: {type: number, minimum: 0, maximum: 1.0e-2, default: 5.0e-4,
+      mouth_window_m: {type: number, minimum: 0, maximum: 1.0e-2,
                        description: "half-width of that window along the path [m]"}
-      contact_iterations: {type: integer, minimum: 1, maximum: 1000, default: 300,
+      contact_iterations: {type: integer, minimum: 1, maximum: 1000,
                            description: "largest number of friction fixed-point iterations"}
 
   simulation:
     type: object
-    default: {}
     additionalProperties: false
     properties:
-      fs_hz: {type: number, minimum: 1000, maximum: 1000000, default: 20000.0,
+      fs_hz: {type: number, minimum: 1000, maximum: 1000000,
               description: "output sampling rate [Hz]"}
-      duration_s: {type: number, exclusiveMinimum: 0, maximum: 100, default: 0.36,
+      duration_s: {type: number, exclusiveMinimum: 0, maximum: 100,
                    description: "recorded duration after the transient [s] (the workflow derives
                                  it from features.revolutions_per_window * windows_per_run)"}
-      transient_s: {type: number, minimum: 0, maximum: 100, default: 0.1,
+      transient_s: {type: number, minimum: 0, maximum: 100,
                     description: "discarded start-up [s]"}
-      step_safety: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.5,
+      step_safety: {type: number, exclusiveMinimum: 0, maximum: 1,
                     description: "fraction of the RK4 stability limit used for the step"}
 
   grid:
     type: object
-    default: {}
     additionalProperties: false
     description: "explicit grid values (they become file names)"
     properties:
@@ -168,28 +164,24 @@ properties:
         minItems: 1
         uniqueItems: true
         items: {type: number, minimum: 0, maximum: 2.0}
-        default: [0.0, 0.3, 0.5, 0.7, 0.9, 1.1]
         description: "crack depths q [mm]; 0 is the healthy pinion"
       input_torque_Nm:
         type: array
         minItems: 1
         uniqueItems: true
         items: {type: number, exclusiveMinimum: 0, maximum: 10000}
-        default: [20.0, 40.0, 60.0]
         description: "input torques T_p [N·m]; load torque T_e = T_p z2 / z1"
       speed_rpm:
         type: array
         minItems: 1
         uniqueItems: true
         items: {type: number, minimum: 60, maximum: 30000}
-        default: [600.0, 1000.0, 1500.0]
         description: "pinion speeds n_p [rpm]"
 
   seed:
     type: integer
     minimum: 0
     maximum: 4294967295
-    default: 20261213
     description: "root seed of every random draw"
 
   variants:
@@ -197,56 +189,50 @@ properties:
     minItems: 1
     uniqueItems: true
     items: {type: string, pattern: "^[a-z][a-z0-9_]*$"}
-    default: [idealised, realistic]
     description: "the dataset variants to build, each config/variants/<name>.yaml"
 
   specimens:
     type: object
-    default: {}
     additionalProperties: false
     properties:
-      count: {type: integer, minimum: 1, maximum: 1000, default: 3,
+      count: {type: integer, minimum: 1, maximum: 1000,
               description: "specimens (gear pairs) of each variant"}
-      stiffness_scatter_rel: {type: number, minimum: 0, maximum: 0.5, default: 0.05,
+      stiffness_scatter_rel: {type: number, minimum: 0, maximum: 0.5,
                               description: "log-normal sigma of shaft/bearing stiffness factors"}
-      damping_scatter_rel: {type: number, minimum: 0, maximum: 0.5, default: 0.10,
+      damping_scatter_rel: {type: number, minimum: 0, maximum: 0.5,
                             description: "log-normal sigma of shaft/bearing damping factors"}
-      torque_scatter_rel: {type: number, minimum: 0, maximum: 0.2, default: 0.02,
+      torque_scatter_rel: {type: number, minimum: 0, maximum: 0.2,
                            description: "relative std of the input torque around the grid value (per run)"}
 
   features:
     type: object
-    default: {}
     additionalProperties: false
     properties:
-      revolutions_per_window: {type: integer, minimum: 1, maximum: 100, default: 1,
+      revolutions_per_window: {type: integer, minimum: 1, maximum: 100,
                                description: "whole pinion revolutions per window"}
-      windows_per_run: {type: integer, minimum: 1, maximum: 1000, default: 5,
+      windows_per_run: {type: integer, minimum: 1, maximum: 1000,
                         description: "windows cut from each run"}
       snr_db:
         type: array
         minItems: 1
         uniqueItems: true
         items: {type: number, minimum: -20, maximum: 100}
-        default: [40.0, 30.0, 20.0]
         description: "sensor noise levels, signal-to-noise ratio [dB] (finite values only)"
 
   dataset:
     type: object
-    default: {}
     additionalProperties: false
     properties:
-      name: {type: string, pattern: "^[a-z0-9._-]+$", default: gearlib-cracked-spur-gear-vibration,
+      name: {type: string, pattern: "^[a-z0-9._-]+$",
              description: "Frictionless package name"}
-      title: {type: string, default: "Simulated vibration of a spur gear pair with a pinion tooth crack"}
-      license: {type: string, enum: [CC-BY-4.0], default: CC-BY-4.0}
-      window_dtype: {type: string, enum: [float32, float64], default: float32,
+      title: {type: string}
+      license: {type: string, enum: [CC-BY-4.0]}
+      window_dtype: {type: string, enum: [float32, float64],
                      description: "storage type of the raw windows"}
 
   paper:
     type: object
     additionalProperties: false
-    default: {}
     description: "the paper's cases, run nominally (no specimen variation, no noise) for reports/paper.html"
     properties:
       crack_depth_mm:
@@ -254,29 +240,25 @@ properties:
         minItems: 2
         uniqueItems: true
         items: {type: number, minimum: 0}
-        default: [0.0, 0.7, 1.1]
         description: "crack depths q [mm]; must include 0 (the healthy reference)"
-      input_torque_Nm: {$ref: "#/$defs/positive", default: 40.0, description: "T_p [N·m]"}
-      speed_rpm: {$ref: "#/$defs/positive", default: 1000.0, description: "n_p [rpm]"}
-      duration_s: {$ref: "#/$defs/positive", default: 0.36,
+      input_torque_Nm: {$ref: "#/$defs/positive", description: "T_p [N·m]"}
+      speed_rpm: {$ref: "#/$defs/positive", description: "n_p [rpm]"}
+      duration_s: {$ref: "#/$defs/positive",
                    description: "recorded length after the transient [s]"}
       channel: {type: string, pattern: "^((disp|vel|acc)_(y|theta)[1-6]|dte|mesh_force)$",
-                default: acc_y2, description: "channel of the time-response and spectrum figures"}
+                description: "channel of the time-response and spectrum figures"}
 
   report:
     type: object
     additionalProperties: false
-    default: {}
     properties:
       dataset_channel: {type: string, pattern: "^((disp|vel|acc)_(y|theta)[1-6]|dte|mesh_force)$",
-                        default: acc_y2,
                         description: "channel of the dataset report's distribution and trend figures"}
       dataset_features:
         type: array
         minItems: 1
         uniqueItems: true
         items: {type: string}
-        default: [kurtosis, peak_factor, impulse_factor, rms, fm4, na4, ser]
         description: "features of the dataset report's distribution and trend figures"
 
   benchmark:
@@ -285,13 +267,13 @@ properties:
     description: "the fault-classifier benchmark (gearlib.ml.benchmark); grids and experiments are checked
                   again, with the allowed names, by gearlib.ml.benchmark.BenchmarkConfig"
     properties:
-      seed: {type: integer, minimum: 0, maximum: 4294967295, default: 0,
+      seed: {type: integer, minimum: 0, maximum: 4294967295,
              description: "random_state of every splitter and model"}
-      outer_folds: {type: integer, minimum: 2, maximum: 100, default: 5,
+      outer_folds: {type: integer, minimum: 2, maximum: 100,
                     description: "folds of group_by_run and random_window"}
-      inner_folds: {type: integer, minimum: 2, maximum: 100, default: 3,
+      inner_folds: {type: integer, minimum: 2, maximum: 100,
                     description: "group-by-run folds of the nested hyperparameter search"}
-      spectrum_orders: {type: integer, minimum: 1, maximum: 10000, default: 80,
+      spectrum_orders: {type: integer, minimum: 1, maximum: 10000,
                         description: "pinion shaft orders kept per channel by the spectrum model"}
       classifier_variant: {type: string, pattern: "^[a-z][a-z0-9_]*$",
                            description: "the dataset variant the classifier experiments and saved models use
@@ -309,7 +291,7 @@ properties:
         items:
           type: object
           additionalProperties: false
-          required: [name, tasks, models, protocols]
+          required: [name, tasks, models, protocols, channel_sets, noise_levels]
           properties:
             name: {type: string}
             tasks: {type: array, minItems: 1,
@@ -318,9 +300,9 @@ properties:
             protocols: {type: array, minItems: 1,
                         items: {enum: [group_by_run, random_window, leave_one_speed_out,
                                        leave_one_load_out, train_clean_test_noisy, leave_one_specimen_out]}}
-            channel_sets: {type: array, minItems: 1, items: {type: string}, default: [all],
+            channel_sets: {type: array, minItems: 1, items: {type: string},
                            description: "all, each, or channel names"}
-            noise_levels: {enum: [clean, all], default: clean,
+            noise_levels: {enum: [clean, all],
                            description: "clean = highest snr_db only; all = each level"}
       save_models:
         type: object
@@ -334,47 +316,38 @@ properties:
         description: "detectors alarming at a fixed false-alarm rate, and their POD (gearlib.ml.detection);
                       names are checked again against the dataset's features by DetectionConfig"
         properties:
-          false_alarm_rates: {type: array, minItems: 1, uniqueItems: true, default: [0.01, 0.05],
+          false_alarm_rates: {type: array, minItems: 1, uniqueItems: true,
                               items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.5},
                               description: "target false-alarm rates; thresholds set on healthy training runs"}
           indicators: {type: array, minItems: 1, items: {type: string},
-                       default: [fm4, na4, nb4, m6a, m8a, er, kurtosis, ser],
                        description: "condition indicators: one threshold detector per indicator and channel,
                                      and the inputs of the multivariate detectors"}
           one_class: {type: array, uniqueItems: true,
-                      items: {enum: [mahalanobis, isolation_forest, one_class_svm, elliptic_envelope]},
-                      default: [mahalanobis, isolation_forest, one_class_svm, elliptic_envelope]}
-          one_class_channel_sets: {type: array, minItems: 1, items: {type: string}, default: [all, dte],
+                      items: {enum: [mahalanobis, isolation_forest, one_class_svm, elliptic_envelope]}}
+          one_class_channel_sets: {type: array, minItems: 1, items: {type: string},
                                    description: "all, each, or channel names"}
           supervised: {type: array, uniqueItems: true,
                        items: {enum: [linear, knn, svm_rbf, random_forest, hist_gb, spectrum_linear, minirocket]},
-                       default: [linear, spectrum_linear],
                        description: "classifiers thresholded at the same false-alarm rates"}
           baselines: {type: array, minItems: 1, uniqueItems: true, items: {enum: [global, condition]},
-                      default: [global, condition],
                       description: "global = features as given; condition = relative to the healthy
                                     training baseline of the same torque and speed"}
-          pod_link: {enum: [logit, probit], default: logit}
-          pod_scale: {enum: [log, linear], default: log, description: "POD in ln(depth) or depth"}
-          reference: {type: array, minItems: 2, maxItems: 2, items: {type: string}, default: [fm4, dte],
+          pod_link: {enum: [logit, probit]}
+          pod_scale: {enum: [log, linear], description: "POD in ln(depth) or depth"}
+          reference: {type: array, minItems: 2, maxItems: 2, items: {type: string},
                       description: "[indicator, channel]: the textbook detector reported beside the best"}
-          minirocket_kernels: {type: integer, minimum: 84, maximum: 100000, default: 10000,
+          minirocket_kernels: {type: integer, minimum: 84, maximum: 100000,
                                description: "MiniRocket features of the minirocket detector (a multiple of 84)"}
           folds: {type: array, minItems: 1, uniqueItems: true, items: {enum: [group_by_run, leave_one_specimen_out]},
-                  default: [leave_one_specimen_out],
                   description: "outer folds: by run, or one specimen (a whole gear pair) held out"}
           feature_sets: {type: array, minItems: 1, uniqueItems: true, items: {enum: [standard, specimen_baseline]},
-                         default: [standard, specimen_baseline],
                          description: "standard = each window alone; specimen_baseline = with the features
                                        relative to the specimen's own baseline record (variants with baseline.enabled)"}
           baseline_indicators: {type: array, items: {type: string},
-                                default: [na4_star, nb4_star, residual_bl_kurtosis, difference_bl_kurtosis,
-                                          residual_bl_energy, difference_bl_energy, delta_fm4, delta_ser],
                                 description: "baseline-relative features (gearlib.signals.features.BASELINE_FEATURE_NAMES)
                                               the healthy-only detectors of the specimen_baseline set use in
                                               place of indicators"}
           baselines_with_specimen: {type: array, minItems: 1, uniqueItems: true, items: {enum: [global, condition]},
-                                    default: [global],
                                     description: "the baselines (normalisations) run with the specimen_baseline set"}
 
 required: [gear_pair, crack, disks, pinion_shaft, gear_shaft, stiffness, simulation]

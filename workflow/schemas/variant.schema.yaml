@@ -1,10 +1,11 @@
 $schema: "https://json-schema.org/draft/2020-12/schema"
 description: >
   The sections of a dataset variant (config/variants/<name>.yaml), checked on the configuration
-  with the variant laid over it (gearlib.core.parameters.variant_config). `default:` values fill
-  missing keys. Other sections are the workflow configuration's (config.schema.yaml).
+  with the variant laid over it (gearlib.core.parameters.variant_config). No defaults: a variant
+  states every key of its own sections (config/config.yaml holds none of them); any other section
+  it omits is the configuration's, checked by config.schema.yaml.
 type: object
-required: [variant, errors]
+required: [variant, purpose, errors, sensor, baseline]
 
 properties:
   variant:
@@ -14,19 +15,17 @@ properties:
 
   purpose:
     type: string
-    default: ""
     description: "what the variant's dataset is for, in a sentence (the dataset card's variants table)"
 
   errors:
     type: object
-    default: {}
     additionalProperties: false
     description: "manufacturing errors of the gears (gearlib.physics.gear_errors)"
+    required: [model]
     properties:
       model:
         type: string
         enum: [ideal, iso1328]
-        default: ideal
         description: "ideal: one offset per pinion tooth, a perfect gear; iso1328: both gears at a flank tolerance class"
       tooth_error_std_m: {type: number, minimum: 0, maximum: 1.0e-4,
                           description: "ideal model: std of each pinion tooth's offset [m]"}
@@ -41,16 +40,15 @@ properties:
         then: {required: [grade, tolerance_sigmas]}
 
   sensor:
-    description: "the path to the sensor (gearlib.signals.sensor); all off by default"
+    description: "the path to the sensor (gearlib.signals.sensor); false and null: off"
     type: object
-    default: {}
     additionalProperties: false
+    required: [tachometer, housing, adc]
     properties:
-      tachometer: {type: boolean, default: false,
+      tachometer: {type: boolean,
                    description: "tacho channel (one pulse per pinion revolution) and TSA driven by its pulses"}
       housing:
         description: "null, or the housing path: acc_housing from the listed bearings' forces through 1-2 resonances"
-        default: null
         oneOf:
           - type: "null"
           - type: object
@@ -74,7 +72,6 @@ properties:
                     modal_mass_kg: {type: number, exclusiveMinimum: 0, maximum: 1.0e+4, description: "m [kg]"}
       adc:
         description: "null, or quantisation after the noise: bits and the full scale of each channel quantised"
-        default: null
         oneOf:
           - type: "null"
           - type: object
@@ -90,10 +87,10 @@ properties:
 
   baseline:
     type: object
-    default: {}
     additionalProperties: false
     description: "baseline-relative detection: a healthy baseline record per specimen and operating point"
+    required: [enabled]
     properties:
-      enabled: {type: boolean, default: true,
+      enabled: {type: boolean,
                 description: "record the baselines (rule baseline) and add the baseline-relative features
                   (gearlib.signals.features.BASELINE_FEATURE_NAMES) to every run of the variant"}
