@@ -97,6 +97,6 @@ def signal_metadata(df: pd.DataFrame, system: System, config: dict, crack_depth_
         "dt_s": df.attrs["dt_s"],
         "anti_alias_cutoff_hz": df.attrs["anti_alias_cutoff_hz"],
         "channels": list(df.columns[1:]),
-        "stiffness_method": config["stiffness"].get("method", "pem"),
+        "stiffness_method": config["stiffness"]["method"],
         "config": config,
     }

@@ -38,7 +38,7 @@ STIFFNESS_METHODS = ("pem", "fem")
 
 def stiffness_method(config: dict[str, Any]) -> str:
     """The configured crack model, ``stiffness.method`` (``"pem"`` or ``"fem"``)."""
-    method = config["stiffness"].get("method", "pem")
+    method = config["stiffness"]["method"]
     if method not in STIFFNESS_METHODS:
         raise ParameterError(f"stiffness.method = {method!r} must be one of {STIFFNESS_METHODS}")
     return method

@@ -41,14 +41,14 @@ def benchmark_findings(features_path: str | Path, detection_metrics_path: str | 
         if recorded != digest:
             raise ValueError(f"{path} is the benchmark of features.parquet sha256 {recorded}, not of "
                              f"{features_path} ({digest}): rerun the benchmark")
-    det = DetectionConfig.from_dict(benchmark.get("detection"), FEATURE_NAMES)
+    det = DetectionConfig.from_dict(benchmark["detection"], FEATURE_NAMES)
     section = detection_markdown(pd.read_parquet(detection_metrics_path), pd.read_parquet(pod_path),
                                  min(det.false_alarm_rates), det.reference, level=3)
     return "\n".join([
         "## What the benchmark found",
         "",
         f"gearlib's benchmark (`gearlib.ml.detection`, settings under `benchmark` in the configuration "
-        f"below: {benchmark.get('outer_folds', 5)} outer folds by run, seed {benchmark.get('seed', 0)}) "
+        f"below: {benchmark['outer_folds']} outer folds by run, seed {benchmark['seed']}) "
         "on exactly these tables; every classifier score is in `data/benchmark/summary.md` and "
         "`reports/benchmark.html` of the run that made them.",
         "",
