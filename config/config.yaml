@@ -105,7 +105,7 @@ dataset:
   license: CC-BY-4.0
   window_dtype: float32            # storage type of the raw windows (float32 or float64)
 
-# ---- ML benchmark (gearlib.ml.benchmark, gearlib.ml.protocols) --------------------------------------------
+# ---- ML benchmark (gearlib.ml.config, gearlib.ml.protocols) -----------------------------------------------
 # Every experiment evaluates all combinations of its lists; combinations repeated across
 # experiments run once. Protocols: group_by_run, random_window (leaky, shown for contrast),
 # leave_one_speed_out, leave_one_load_out, train_clean_test_noisy. channel_sets: all | each | a

@@ -1,36 +1,24 @@
 """Detectors at a fixed false-alarm rate (gearlib.ml.detection): no test run ever sets a threshold or
-fits a model, the alarm rates match the normal closed form, the condition baseline is exact."""
+fits a model, the alarm rates match the normal closed form."""
 
 import numpy as np
 import pandas as pd
 import pytest
 from scipy import stats
 
-from gearlib.ml import detection
-from gearlib.ml import benchmark as ml
-from gearlib.core.parameters import ParameterError
+from gearlib.ml import detection, detectors, inputs
 from gearlib.ml.protocols import outer_splits
-from test_ml import FEATURES, synthetic
+from test_config import bench_config, detection_config
+from test_inputs import FEATURES, synthetic
+
 
 ALPHAS = (0.01, 0.05)
-
-
-def detection_config(**kw):
-    base = {"indicators": ["fm4", "kurtosis", "na4"], "one_class": ["mahalanobis", "one_class_svm"],
-            "supervised": ["linear"], "baselines": ["global", "condition"], "reference": ["fm4", "dte"],
-            "folds": ["group_by_run"], "feature_sets": ["standard"]}
-    return detection.DetectionConfig.from_dict({**base, **kw}, FEATURES)
-
-
-def bench_config():
-    return ml.BenchmarkConfig.from_dict({"seed": 0, "outer_folds": 3, "inner_folds": 2, "experiments": [
-        {"name": "x", "tasks": ["detection"], "models": ["linear"], "protocols": ["group_by_run"]}]})
 
 
 @pytest.fixture(scope="module")
 def table():
     long, _ = synthetic(snrs=(30.0,))
-    return ml.wide_table(long, FEATURES, with_conditions=True)
+    return inputs.wide_table(long, FEATURES, with_conditions=True)
 
 
 def _all_jobs(cfg, table, bench):
@@ -73,13 +61,13 @@ def test_healthy_only_detectors_are_fitted_on_healthy_training_runs_only(table, 
     splits = outer_splits(meta, folds, bench.outer_folds, bench.seed)
     rows_of = {tuple(r): i for i, r in enumerate(X.to_numpy(float))}
     seen = []
-    original = detection.HealthyDetector.fit
+    original = detectors.HealthyDetector.fit
 
     def spy(self, Xf):
         seen.append({rows_of[tuple(r)] for r in np.asarray(Xf, float)})
         return original(self, Xf)
 
-    monkeypatch.setattr(detection.HealthyDetector, "fit", spy)
+    monkeypatch.setattr(detectors.HealthyDetector, "fit", spy)
     for job in detection.jobs(cfg, [30.0], table.channels):
         detection.run_job(job, cfg, bench, meta, X, splits, bench.seed)
     healthy = meta["crack_depth_mm"].to_numpy() == 0
@@ -105,7 +93,7 @@ def test_alarm_rates_match_the_normal_closed_form():
     1 - Phi(z_(1-alpha) - d / s). Tolerances: run-to-run correlation leaves about 80 independent
     healthy runs for the quantile, standard error of the rates ~0.03; 0.1 is over three of them."""
     long, _ = synthetic(depths=(0.0, 0.5), specimens=30, windows=3, snrs=(30.0,), effect=2.0, seed=3)
-    table = ml.wide_table(long, FEATURES, with_conditions=True)
+    table = inputs.wide_table(long, FEATURES, with_conditions=True)
     cfg = detection_config(one_class=[], supervised=[], baselines=["global"], false_alarm_rates=[0.05])
     bench = bench_config()
     meta, X, splits, out = _all_jobs(cfg, table, bench)
@@ -119,35 +107,6 @@ def test_alarm_rates_match_the_normal_closed_form():
     # a channel without the fault detects at about the false-alarm rate
     other = detection.detection_metrics(out[(out["detector"] == "fm4") & (out["channel_set"] == "acc_y2")], [0.05])
     assert other["detection_rate"].iloc[0] < 0.15
-
-
-def test_condition_baseline_is_relative_to_the_mean_of_its_condition():
-    cond = np.array([[1000.0, 20.0]] * 4 + [[1500.0, 60.0]] * 4)
-    X = np.array([[1.0], [3.0], [1.0], [3.0], [10.0], [14.0], [10.0], [14.0]])
-    b = detection.ConditionBaseline().fit(X, cond)
-    # means 2 and 12; pooled within-condition variance (4 x 1 + 4 x 4) / (8 - 2)
-    scale = np.sqrt(20.0 / 6.0)
-    np.testing.assert_allclose(b.transform(np.array([[4.0], [12.0]]), cond[[0, 4]]).ravel(),
-                               [2.0 / scale, 0.0])
-    # an unseen condition falls back to the mean of every healthy window (7)
-    assert b.transform(np.array([[7.0]]), np.array([[600.0, 40.0]]))[0, 0] == pytest.approx(0.0)
-
-
-def test_threshold_is_the_higher_order_statistic():
-    scores = np.arange(1.0, 101.0)
-    assert detection.threshold(scores, 0.05) == 96.0
-    assert (scores > detection.threshold(scores, 0.05)).mean() <= 0.05
-    with pytest.raises(ParameterError, match="not finite"):
-        detection.threshold(np.array([1.0, np.nan]), 0.05)
-
-
-def test_bad_detection_config_names_the_key():
-    with pytest.raises(ParameterError, match="indicators"):
-        detection.DetectionConfig.from_dict({"indicators": ["fm5"]}, FEATURES)
-    with pytest.raises(ParameterError, match="false_alarm_rates"):
-        detection.DetectionConfig.from_dict({"indicators": ["fm4"], "false_alarm_rates": [0.0]}, FEATURES)
-    with pytest.raises(ParameterError, match="unknown keys"):
-        detection.DetectionConfig.from_dict({"indicators": ["fm4"], "thresholds": 3}, FEATURES)
 
 
 def _impulse_windows(impulse: float, seed: int = 0, runs_per_class: int = 8, windows: int = 4):
@@ -171,7 +130,7 @@ def _impulse_windows(impulse: float, seed: int = 0, runs_per_class: int = 8, win
                 rows.append(dict(run_id=f"q{q}-n{n}-r{r}", window_id=w, crack_depth_mm=q, input_torque_Nm=40.0,
                                  speed_rpm=n, specimen=r, snr_db=30.0, channel=ch, label=int(q > 0),
                                  fs_hz=fs, samples=x.astype(np.float32)))
-    return ml.wide_table(*ml.resampled_long_table(pd.DataFrame(rows)))
+    return inputs.wide_table(*inputs.resampled_long_table(pd.DataFrame(rows)))
 
 
 def _minirocket_metrics(table):
@@ -183,12 +142,6 @@ def _minirocket_metrics(table):
     out = detection.run_job(job, cfg, bench, meta, X, splits, bench.seed)
     assert len(out) == len(meta)  # every window tested once
     return detection.detection_metrics(out, ALPHAS).set_index("fa_target")
-
-
-def test_minirocket_without_aeon_is_refused_before_any_work(monkeypatch):
-    monkeypatch.setattr(detection.importlib.util, "find_spec", lambda name: None)
-    with pytest.raises(ParameterError, match=r"minirocket, which needs aeon"):
-        detection_config(supervised=["minirocket"])
 
 
 def test_minirocket_finds_a_once_per_revolution_impulse_and_nothing_without_one():

@@ -98,7 +98,7 @@ def synthetic_features(seed: int = 0) -> pd.DataFrame:
 
 
 def synthetic_scores(seed: int = 0) -> pd.DataFrame:
-    """Rows shaped like gearlib.ml.benchmark's scores table (random_window scores 0.2 above group_by_run)."""
+    """Rows shaped like gearlib.ml.classifiers' scores table (random_window scores 0.2 above group_by_run)."""
     rng = np.random.default_rng(seed)
     rows = []
     protocols = ("group_by_run", "random_window", "leave_one_speed_out", "train_clean_test_noisy")
@@ -156,7 +156,7 @@ def synthetic_detection(seed: int = 0) -> dict[str, pd.DataFrame]:
 
 
 def synthetic_confusion() -> pd.DataFrame:
-    """Rows shaped like gearlib.ml.benchmark's confusion table."""
+    """Rows shaped like gearlib.ml.classifiers' confusion table."""
     rows = []
     for task, labels in (("detection", ["healthy", "cracked"]), ("severity", ["0", "0.7", "1.1"])):
         for model in ("dummy", "random_forest"):

@@ -142,3 +142,17 @@ def test_order_amplitudes_read_lines_of_whole_periods_exactly():
                                atol=1e-12)
     with pytest.raises(ParameterError, match="no whole number of periods"):
         spectrum.order_amplitudes(x[:-100], fs, speed, [0.4])
+
+
+def test_order_spectrum_reads_a_known_line():
+    """A sine of amplitude 0.7 at shaft order 36 over two whole revolutions reads 0.7 at order 36."""
+    n_rpm, fs = 1200.0, 8000.0
+    t = np.arange(int(2 * fs * 60 / n_rpm)) / fs
+    x = 0.7 * np.sin(2 * np.pi * 36 * n_rpm / 60 * t) + 0.2 * np.cos(2 * np.pi * 5 * n_rpm / 60 * t)
+    spec = spectrum.order_spectrum(x, fs, n_rpm, 40)
+    assert spec[35] == pytest.approx(np.log10(0.7), abs=1e-9)
+    assert spec[4] == pytest.approx(np.log10(0.2), abs=1e-9)
+    others = np.delete(spec, [4, 35])
+    assert np.all(others < np.log10(0.7) - 9)  # floor, not leakage: whole revolutions
+    with pytest.raises(ParameterError):
+        spectrum.order_spectrum(x, fs, n_rpm, 1000)

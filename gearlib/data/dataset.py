@@ -615,7 +615,7 @@ def benchmark_findings(features_path: str | Path, detection_metrics_path: str | 
     """The card's section on what the benchmark of these tables found.
 
     The detection-capability tables of the benchmark's ``summary.md``
-    (:func:`gearlib.ml.detection.detection_markdown`), one heading level down.
+    (:func:`gearlib.ml.findings.detection_markdown`), one heading level down.
 
     Raises
     ------
@@ -623,7 +623,8 @@ def benchmark_findings(features_path: str | Path, detection_metrics_path: str | 
         If the detection tables were computed on another ``features.parquet`` (their recorded
         sha256 differs).
     """
-    from gearlib.ml.detection import DetectionConfig, detection_markdown
+    from gearlib.ml.config import DetectionConfig
+    from gearlib.ml.findings import detection_markdown
     from gearlib.signals.features import FEATURE_NAMES
 
     digest = sha256(features_path)

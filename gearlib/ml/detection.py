@@ -16,15 +16,15 @@ and alarms when the score exceeds a threshold set for a target false-alarm rate 
 ``isolation_forest``, ``one_class_svm``, ``elliptic_envelope``
     scikit-learn's one-class models on the same standardised indicators; score = minus their
     normality score.
-supervised (``linear``, ``random_forest``, ``spectrum_linear``, ... of :mod:`gearlib.ml.benchmark`)
+supervised (``linear``, ``random_forest``, ``spectrum_linear``, ... of :mod:`gearlib.ml.models`)
     Classifiers trained on healthy and cracked training runs (class weights balanced, tuned on
     group-aware inner folds as in the classifier benchmark); score = their decision function.
 ``minirocket``
     A raw-signal model from time-series classification: MiniRocket (Dempster et al. 2021, from
     ``aeon``) on every channel of the raw windows, resampled to the same number of samples per
-    pinion revolution at every speed (:func:`gearlib.ml.benchmark.resampled_long_table`), then
+    pinion revolution at every speed (:func:`gearlib.ml.inputs.resampled_long_table`), then
     standardised features and a ridge classifier (``RidgeClassifierCV``, balanced class weights;
-    :func:`ridge_detector`); score = its decision function. Its
+    :func:`gearlib.ml.models.ridge_detector`); score = its decision function. Its
     convolution biases (MiniRocket's only fitted parameters, set without labels) are fitted once
     per outer fold on that fold's training windows; the inner refits of the threshold
     calibration reuse them.
@@ -51,59 +51,50 @@ every training run of the fold; the test runs are never seen by either step.
 
 Baselines (``baseline``). ``global``: the features as the dataset gives them (NA4 and NB4
 re-normalised by the healthy training variance of their channel and operating condition,
-:class:`gearlib.ml.benchmark.TrainingBaseline`). ``condition``: each feature minus the mean of the healthy
+:class:`gearlib.ml.models.TrainingBaseline`). ``condition``: each feature minus the mean of the healthy
 training windows of the same torque and speed, divided by the pooled within-condition standard
 deviation, as a monitoring system that learned each operating condition would
-(:class:`ConditionBaseline`).
+(:class:`gearlib.ml.detectors.ConditionBaseline`).
 
-Outputs: per window and detector the score and the alarm at each alpha (:func:`detect`); per
-detector and noise level the balanced accuracy, false-alarm rate, detection rate, ROC AUC and
-recall per crack depth (:func:`detection_metrics`) and the hit/miss POD of :mod:`gearlib.ml.pod`
-(:func:`pod_table`).
+Outputs: per window and detector the score and the alarm at each alpha (:func:`run_job`,
+:func:`evaluate_detection`); per detector and noise level the balanced accuracy, false-alarm rate,
+detection rate, ROC AUC and recall per crack depth (:func:`detection_metrics`) and the hit/miss POD
+of :mod:`gearlib.ml.pod` (:func:`pod_table`). The detectors and their thresholds are in
+:mod:`gearlib.ml.detectors`, the settings in :class:`gearlib.ml.config.DetectionConfig`, the text
+the summary, the dataset card and the HTML page show in :mod:`gearlib.ml.findings`.
 """
 
 from __future__ import annotations
 
-import importlib.util
-import warnings
 from dataclasses import dataclass
 from itertools import product
-from typing import Callable, Sequence
+from typing import Sequence, TextIO
 
 import numpy as np
 import pandas as pd
+from joblib import Parallel, delayed
 from sklearn.base import clone
-from sklearn.covariance import EllipticEnvelope, EmpiricalCovariance
-from sklearn.ensemble import IsolationForest
 from sklearn.metrics import roc_auc_score
-from sklearn.model_selection import StratifiedGroupKFold
-from sklearn.pipeline import Pipeline
-from sklearn.preprocessing import StandardScaler
-from sklearn.svm import OneClassSVM
 
-from gearlib.ml import pod
 from gearlib.core.parameters import ParameterError
+from gearlib.core.progress import progress
+from gearlib.ml import pod
+from gearlib.ml.config import PROTOCOL, SUPERVISED, WINDOW_MODELS, BenchmarkConfig, DetectionConfig
+from gearlib.ml.detectors import HealthyDetector, calibrated_scores, inner_groups
+from gearlib.ml.inputs import WideTable
+from gearlib.ml.models import (
+    SPECTRUM_MODELS,
+    build_model,
+    decision_score,
+    fit_model,
+    minirocket_features,
+    param_grid,
+    ridge_detector,
+    task_target,
+)
+from gearlib.ml.protocols import outer_splits
+from gearlib.signals.features import BASELINE_FEATURE_NAMES
 
-ONE_CLASS = ("mahalanobis", "isolation_forest", "one_class_svm", "elliptic_envelope")
-"""Multivariate detectors fitted on healthy windows only."""
-SUPERVISED = ("linear", "knn", "svm_rbf", "random_forest", "hist_gb", "spectrum_linear", "minirocket")
-"""Supervised detectors (models of :mod:`gearlib.ml.benchmark`; ``spectrum_linear`` on the order spectra of
-the raw windows, ``minirocket`` on the raw windows, the others on the feature table)."""
-WINDOW_MODELS = ("minirocket",)
-"""Supervised detectors on the raw windows."""
-RIDGE_ALPHAS = np.logspace(-3, 3, 10)
-"""Ridge penalties searched by ``minirocket``'s classifier (the MiniRocket paper's grid)."""
-BASELINES = ("global", "condition")
-PROTOCOL = {"threshold": "healthy_only", **{m: "healthy_only" for m in ONE_CLASS},
-            **{m: "group_by_run" for m in SUPERVISED}}
-"""Training protocol of each detector family."""
-FOLDS = ("group_by_run", "leave_one_specimen_out")
-"""Outer folds of the detection benchmark (:func:`gearlib.ml.protocols.outer_splits`)."""
-FEATURE_SETS = ("standard", "specimen_baseline")
-"""``standard``: the features of the window alone; ``specimen_baseline``: the healthy-only
-detectors on the baseline-relative indicators (``baseline_indicators``, of
-:data:`gearlib.signals.features.BASELINE_FEATURE_NAMES`) in place of ``indicators``, the classifiers on
-the window's features and the baseline-relative ones."""
 DETECTOR_KEYS = ["variant", "folds", "features", "detector", "family", "channel_set", "baseline", "protocol",
                  "snr_db"]
 """Columns that name one detector at one noise level in every output table."""
@@ -112,249 +103,6 @@ DETECTOR_KEYS = ["variant", "folds", "features", "detector", "family", "channel_
 def alarm_column(alpha: float) -> str:
     """Name of the alarm column at target false-alarm rate ``alpha``: ``alarm_fa_0.01``."""
     return f"alarm_fa_{alpha:g}"
-
-
-# ---------------------------------------------------------------------------------------------
-# Configuration
-# ---------------------------------------------------------------------------------------------
-
-@dataclass(frozen=True)
-class DetectionConfig:
-    """The ``benchmark.detection`` section of the config (see ``config/config.yaml``)."""
-
-    false_alarm_rates: tuple[float, ...] = (0.01, 0.05)
-    indicators: tuple[str, ...] = ("fm4", "na4", "nb4", "m6a", "m8a", "er", "kurtosis", "ser")
-    one_class: tuple[str, ...] = ONE_CLASS
-    one_class_channel_sets: tuple[str, ...] = ("all", "dte")
-    supervised: tuple[str, ...] = ("linear", "spectrum_linear")
-    baselines: tuple[str, ...] = BASELINES
-    pod_link: str = "logit"
-    pod_scale: str = "log"
-    reference: tuple[str, str] = ("fm4", "dte")
-    minirocket_kernels: int = 10000
-    folds: tuple[str, ...] = ("leave_one_specimen_out",)
-    feature_sets: tuple[str, ...] = FEATURE_SETS
-    baseline_indicators: tuple[str, ...] = ("na4_star", "nb4_star", "residual_bl_kurtosis", "difference_bl_kurtosis",
-                                            "residual_bl_energy", "difference_bl_energy", "delta_fm4", "delta_ser")
-    baselines_with_specimen: tuple[str, ...] = ("global",)
-
-    @classmethod
-    def from_dict(cls, section: dict | None, feature_names: Sequence[str]) -> "DetectionConfig":
-        """Validate the section (``None``: every default) against the dataset's feature names."""
-        section = dict(section or {})
-        known = {f for f in cls.__dataclass_fields__}
-        bad = sorted(set(section) - known)
-        if bad:
-            raise ParameterError(f"benchmark.detection: unknown keys {bad}; allowed {sorted(known)}")
-        from gearlib.signals.features import BASELINE_FEATURE_NAMES
-
-        cfg = cls(**{k: (tuple(v) if isinstance(v, list) else v) for k, v in section.items()})
-        for what, names, allowed in (("indicators", cfg.indicators, tuple(feature_names)),
-                                     ("one_class", cfg.one_class, ONE_CLASS),
-                                     ("supervised", cfg.supervised, SUPERVISED),
-                                     ("baselines", cfg.baselines, BASELINES),
-                                     ("folds", cfg.folds, FOLDS),
-                                     ("feature_sets", cfg.feature_sets, FEATURE_SETS),
-                                     ("baseline_indicators", cfg.baseline_indicators, BASELINE_FEATURE_NAMES),
-                                     ("baselines_with_specimen", cfg.baselines_with_specimen, cfg.baselines)):
-            wrong = [n for n in names if n not in allowed]
-            if wrong:
-                raise ParameterError(f"benchmark.detection.{what}: {wrong} not in the allowed {allowed}")
-        if not cfg.indicators:
-            raise ParameterError("benchmark.detection.indicators: at least one indicator is needed")
-        if not cfg.folds or not cfg.feature_sets:
-            raise ParameterError("benchmark.detection: folds and feature_sets need at least one value each")
-        if not cfg.false_alarm_rates or any(not 0.0 < a < 0.5 for a in cfg.false_alarm_rates):
-            raise ParameterError(f"benchmark.detection.false_alarm_rates must lie in (0, 0.5), "
-                                 f"got {list(cfg.false_alarm_rates)}")
-        if len(cfg.reference) != 2 or cfg.reference[0] not in cfg.indicators:
-            raise ParameterError(f"benchmark.detection.reference must be [indicator, channel] with the indicator "
-                                 f"in indicators, got {list(cfg.reference)}")
-        if "minirocket" in cfg.supervised and importlib.util.find_spec("aeon") is None:
-            raise ParameterError("benchmark.detection.supervised lists minirocket, which needs aeon: "
-                                 'pip install -e ".[timeseries]"')
-        if not 84 <= cfg.minirocket_kernels <= 100000:
-            raise ParameterError(f"benchmark.detection.minirocket_kernels must lie in [84, 100000] (84 "
-                                 f"kernels a dilation), got {cfg.minirocket_kernels}")
-        if cfg.pod_link not in pod.LINKS or cfg.pod_scale not in pod.SCALES:
-            raise ParameterError(f"benchmark.detection: pod_link must be one of {pod.LINKS}, pod_scale one "
-                                 f"of {pod.SCALES}")
-        return cfg
-
-
-# ---------------------------------------------------------------------------------------------
-# Detectors fitted on healthy windows
-# ---------------------------------------------------------------------------------------------
-
-class ConditionBaseline:
-    """Features relative to the healthy baseline of their operating condition.
-
-    ``fit`` takes healthy windows only: per condition (rows of ``cond``) the mean of each
-    feature, and the within-condition standard deviation pooled over conditions. ``transform``
-    gives (x - mean of the row's condition) / pooled std; a condition without healthy training
-    windows falls back to the mean over all of them.
-    """
-
-    def fit(self, X: np.ndarray, cond: np.ndarray) -> "ConditionBaseline":
-        keys, inverse = np.unique(cond, axis=0, return_inverse=True)
-        inverse = inverse.ravel()
-        self.conditions_ = keys
-        self.means_ = np.array([X[inverse == i].mean(axis=0) for i in range(len(keys))])
-        resid = X - self.means_[inverse]
-        dof = max(len(X) - len(keys), 1)
-        self.scale_ = np.sqrt((resid ** 2).sum(axis=0) / dof)
-        self.scale_[self.scale_ <= 0] = 1.0  # a constant feature stays 0
-        self.fallback_ = X.mean(axis=0)
-        return self
-
-    def transform(self, X: np.ndarray, cond: np.ndarray) -> np.ndarray:
-        mean = np.tile(self.fallback_, (len(X), 1))
-        for c, m in zip(self.conditions_, self.means_):
-            mean[np.all(cond == c, axis=1)] = m
-        return (X - mean) / self.scale_
-
-
-def _one_class_model(kind: str, seed: int):
-    if kind == "mahalanobis":
-        return EmpiricalCovariance()
-    if kind == "isolation_forest":
-        return IsolationForest(n_estimators=100, random_state=seed)
-    if kind == "one_class_svm":
-        return OneClassSVM(kernel="rbf", gamma="scale", nu=0.05)
-    if kind == "elliptic_envelope":
-        return EllipticEnvelope(random_state=seed)
-    raise ParameterError(f"one-class detector must be one of {ONE_CLASS}, got {kind!r}")
-
-
-class HealthyDetector:
-    """A detector fitted on healthy windows only: scores of the selected features.
-
-    Parameters
-    ----------
-    kind : str
-        ``"threshold"`` (one score per selected feature: the feature itself) or one of
-        :data:`ONE_CLASS` (one score from all selected features).
-    columns : sequence of str
-        Names of X's columns: ``<channel>__<feature>``, then the condition columns
-        (:data:`gearlib.ml.benchmark.CONDITION_COLUMNS`), as :meth:`gearlib.ml.benchmark.WideTable.block` gives them.
-    use : sequence of str
-        The feature columns scored.
-    baseline : str
-        ``"global"`` or ``"condition"`` (see the module docstring).
-    seed : int
-    """
-
-    def __init__(self, kind: str, columns: Sequence[str], use: Sequence[str], baseline: str, seed: int):
-        from gearlib.ml.benchmark import CONDITION_COLUMNS
-
-        self.kind, self.baseline, self.seed = kind, baseline, seed
-        self.columns = tuple(columns)
-        self.n_cond = len(CONDITION_COLUMNS)
-        features = list(self.columns[:-self.n_cond])
-        self.index = [features.index(u) for u in use]
-
-    def _features(self, X: np.ndarray) -> np.ndarray:
-        Xb = self.na4_.transform(X)
-        if self.baseline == "condition":
-            Xb = self.condition_.transform(Xb, X[:, -self.n_cond:])
-        return Xb[:, self.index]
-
-    def fit(self, X: np.ndarray) -> "HealthyDetector":
-        from gearlib.ml.benchmark import TrainingBaseline
-
-        X = np.asarray(X, dtype=float)
-        self.na4_ = TrainingBaseline(self.columns).fit(X, np.zeros(len(X), dtype=int))
-        if self.baseline == "condition":
-            self.condition_ = ConditionBaseline().fit(self.na4_.transform(X), X[:, -self.n_cond:])
-        if self.kind != "threshold":
-            with warnings.catch_warnings():
-                # MinCovDet warns when the healthy windows' covariance is near singular
-                warnings.simplefilter("ignore", RuntimeWarning)
-                warnings.simplefilter("ignore", UserWarning)
-                self.model_ = Pipeline([("scale", StandardScaler()),
-                                        ("model", _one_class_model(self.kind, self.seed))]).fit(self._features(X))
-        return self
-
-    def score(self, X: np.ndarray) -> np.ndarray:
-        """Anomaly score of each row (larger = less like the healthy training windows); for
-        ``threshold`` one column per selected feature."""
-        F = self._features(np.asarray(X, dtype=float))
-        if self.kind == "threshold":
-            return F
-        Z = self.model_[:-1].transform(F)
-        model = self.model_[-1]
-        if self.kind == "mahalanobis":
-            return model.mahalanobis(Z)
-        return -model.score_samples(Z)
-
-
-# ---------------------------------------------------------------------------------------------
-# Thresholds from out-of-fold healthy scores
-# ---------------------------------------------------------------------------------------------
-
-def threshold(healthy_scores: np.ndarray, alpha: float) -> np.ndarray:
-    """Alarm threshold for false-alarm rate ``alpha``: the (1 - alpha) quantile of healthy scores.
-
-    The ``higher`` order statistic, so at most a fraction alpha of these scores exceeds it; of
-    each column for 2-D scores (rows = windows).
-    """
-    s = np.asarray(healthy_scores, dtype=float)
-    if s.size == 0 or not np.all(np.isfinite(s)):
-        raise ParameterError("threshold: the healthy calibration scores are empty or not finite")
-    return np.quantile(s, 1.0 - alpha, method="higher", axis=0)
-
-
-def inner_groups(runs: np.ndarray, strata: np.ndarray, n_splits: int, seed: int) -> list[tuple]:
-    """Stratified group k-fold of the training rows by run (``StratifiedGroupKFold``)."""
-    n = min(n_splits, np.unique(runs).size)
-    if n < 2:
-        raise ParameterError("threshold calibration needs at least 2 training runs")
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", UserWarning)  # few runs per stratum: folds are as even as can be
-        return list(StratifiedGroupKFold(n_splits=n, shuffle=True, random_state=seed)
-                    .split(np.zeros(len(runs)), strata, runs))
-
-
-def calibrated_scores(fit: Callable, score: Callable, X_train: np.ndarray, healthy: np.ndarray,
-                      folds: list[tuple], X_test: np.ndarray, alphas: Sequence[float], fitted=None
-                      ) -> tuple[np.ndarray, dict[float, np.ndarray]]:
-    """Test scores of a detector fitted on the training rows, and its thresholds.
-
-    Parameters
-    ----------
-    fit : callable
-        ``fit(rows) -> fitted`` for positional training rows.
-    score : callable
-        ``score(fitted, X) -> scores``.
-    X_train : ndarray
-        Training rows (all of them; ``fit`` decides which it uses).
-    healthy : ndarray of bool
-        Healthy training rows: their out-of-fold scores set the thresholds.
-    folds : list of (train, test)
-        Inner folds of the training rows (positions).
-    X_test : ndarray
-    alphas : sequence of float
-    fitted : optional
-        The detector already fitted on every training row (else ``fit`` fits it).
-
-    Returns
-    -------
-    scores : ndarray
-        Scores of ``X_test`` by the detector fitted on every training row (2-D if ``score``
-        gives one column per detector).
-    thresholds : dict
-        alpha -> threshold (one per column).
-    """
-    oof = None
-    for inner_train, inner_test in folds:
-        s = score(fit(inner_train), X_train[inner_test])
-        if oof is None:
-            oof = np.full((len(X_train), *s.shape[1:]), np.nan)
-        oof[inner_test] = s
-    calib = oof[healthy]
-    if fitted is None:
-        fitted = fit(np.arange(len(X_train)))
-    return score(fitted, X_test), {a: threshold(calib, a) for a in alphas}
 
 
 # ---------------------------------------------------------------------------------------------
@@ -384,8 +132,6 @@ def jobs(cfg: DetectionConfig, levels: Sequence[float], channels: Sequence[str],
     and spectrum models see no indicator table, so they run with the ``standard`` set only; the
     ``specimen_baseline`` set runs with the normalisations of ``baselines_with_specimen``.
     """
-    from gearlib.ml.benchmark import SPECTRUM_MODELS
-
     out = []
     sets = [c for cs in cfg.one_class_channel_sets for c in (channels if cs == "each" else [cs])]
     for folds, fset, lv in product(cfg.folds, feature_sets or cfg.feature_sets, sorted(levels, reverse=True)):
@@ -398,47 +144,6 @@ def jobs(cfg: DetectionConfig, levels: Sequence[float], channels: Sequence[str],
     return out
 
 
-def minirocket_features(windows: np.ndarray, train: np.ndarray, n_kernels: int, seed: int) -> np.ndarray:
-    """MiniRocket features of every window, with the transform fitted on the ``train`` rows.
-
-    Parameters
-    ----------
-    windows : ndarray, shape (n_windows, n_channels, n_samples)
-        Raw windows [unit of each channel], all of one length.
-    train : ndarray of int
-        Rows whose windows set the convolution biases (no labels are used).
-    n_kernels : int
-        Number of features (MiniRocket rounds it down to a multiple of 84).
-    seed : int
-
-    Returns
-    -------
-    ndarray, shape (n_windows, ~n_kernels)
-        Proportions of positive values [1] of each convolution.
-    """
-    from aeon.transformations.collection.convolution_based import MiniRocket
-
-    rocket = MiniRocket(n_kernels=n_kernels, random_state=seed).fit(windows[train])
-    return rocket.transform(windows).astype(float)
-
-
-def ridge_detector() -> Pipeline:
-    """The classifier on MiniRocket features: standardised, ridge with balanced class weights.
-
-    The penalty is chosen among :data:`RIDGE_ALPHAS` by ``RidgeClassifierCV``'s efficient
-    leave-one-window-out error (one decomposition for every penalty), as in the MiniRocket
-    paper. Windows of one run then sit on both sides of that choice, which favours a weak
-    penalty (0.001 on the default dataset; fixed penalties 1 to 1e7 leave its ROC AUC at or below
-    chance there too): the test runs and the thresholds never enter it. Group folds instead cost a
-    ridge fit per penalty and fold, 30 times as many (measured: over 4 minutes per outer fold
-    on the default dataset, against seconds).
-    """
-    from sklearn.linear_model import RidgeClassifierCV
-
-    return Pipeline([("scale", StandardScaler()),
-                     ("model", RidgeClassifierCV(alphas=RIDGE_ALPHAS, class_weight="balanced"))])
-
-
 def _feature_columns(columns: Sequence[str], channel_set: str, indicators: Sequence[str]) -> list[str]:
     return [c for c in columns if "__" in c and c.rsplit("__", 1)[1] in indicators
             and (channel_set == "all" or c.split("__", 1)[0] == channel_set)]
@@ -446,16 +151,12 @@ def _feature_columns(columns: Sequence[str], channel_set: str, indicators: Seque
 
 def _standard_only(X: pd.DataFrame) -> pd.DataFrame:
     """``X`` without its baseline-relative feature columns (the ``standard`` feature set)."""
-    from gearlib.signals.features import BASELINE_FEATURE_NAMES
-
     return X[[c for c in X.columns if "__" not in c or c.rsplit("__", 1)[1] not in BASELINE_FEATURE_NAMES]]
 
 
-def run_job(job: _Job, cfg: DetectionConfig, bench, meta: pd.DataFrame, X: pd.DataFrame,
+def run_job(job: _Job, cfg: DetectionConfig, bench: BenchmarkConfig, meta: pd.DataFrame, X: pd.DataFrame,
             splits: list, seed: int) -> pd.DataFrame:
     """Scores and alarms of one job's detectors on every outer fold, one row per test window."""
-    from gearlib.ml.benchmark import build_model, decision_score, fit_model, param_grid, task_target
-
     if job.feature_set == "standard":
         X = _standard_only(X)
     columns = list(X.columns)
@@ -587,21 +288,22 @@ def best_detectors(metrics: pd.DataFrame, alpha: float, keys: Sequence[str] = BE
     return m.groupby(keys, sort=False).head(1).reset_index(drop=True)
 
 
-def evaluate_detection(cfg: DetectionConfig, bench, features, spectra=None, n_jobs: int = 1,
-                       log=None, windows=None, variant: str = "") -> pd.DataFrame:
+def evaluate_detection(cfg: DetectionConfig, bench: BenchmarkConfig, features: WideTable,
+                       spectra: WideTable | None = None, n_jobs: int = 1, log: TextIO | None = None,
+                       windows: WideTable | None = None, variant: str = "") -> pd.DataFrame:
     """Every detector job on the outer folds of ``cfg.folds``: one row per (detector, test window).
 
     Parameters
     ----------
     cfg : DetectionConfig
-    bench : gearlib.ml.benchmark.BenchmarkConfig
+    bench : gearlib.ml.config.BenchmarkConfig
         Folds, seed and the supervised models' grids.
-    features : gearlib.ml.benchmark.WideTable
+    features : gearlib.ml.inputs.WideTable
         Made ``with_conditions``.
-    spectra : gearlib.ml.benchmark.WideTable, optional
+    spectra : gearlib.ml.inputs.WideTable, optional
         Order spectra of the raw windows, for ``spectrum_linear`` (at every noise level).
-    windows : gearlib.ml.benchmark.WideTable, optional
-        The raw windows resampled to one length (:func:`gearlib.ml.benchmark.resampled_long_table`), for
+    windows : gearlib.ml.inputs.WideTable, optional
+        The raw windows resampled to one length (:func:`gearlib.ml.inputs.resampled_long_table`), for
         :data:`WINDOW_MODELS` (at every noise level).
     n_jobs : int
         Parallel jobs; results do not depend on it.
@@ -613,13 +315,6 @@ def evaluate_detection(cfg: DetectionConfig, bench, features, spectra=None, n_jo
     The ``specimen_baseline`` feature set runs where ``features`` holds baseline-relative
     columns (a variant built with ``baseline.enabled``), else only ``standard``.
     """
-    from joblib import Parallel, delayed
-
-    from gearlib.signals.features import BASELINE_FEATURE_NAMES
-    from gearlib.ml.benchmark import SPECTRUM_MODELS
-    from gearlib.core.progress import progress
-    from gearlib.ml.protocols import outer_splits
-
     levels = features.levels()
     has_baseline = any(c.rsplit("__", 1)[-1] in BASELINE_FEATURE_NAMES for c in features.X.columns)
     feature_sets = [f for f in cfg.feature_sets if f == "standard" or has_baseline]
@@ -677,183 +372,7 @@ def pod_curves(detections: pd.DataFrame, pods: pd.DataFrame, chosen: pd.DataFram
     return pd.concat(rows, ignore_index=True)[cols] if rows else pd.DataFrame(columns=cols)
 
 
-def a90_text(row) -> str:
-    """a90 of a POD row as a table cell, never extrapolated (see :data:`gearlib.ml.pod.STATUSES`)."""
-    depths = "tested depths"
-    if row["status"] == "fitted":
-        return f"{row['a90_mm']:.3f}"
-    if row["status"] == "separated":
-        if not np.isfinite(row["bracket_high_mm"]):
-            return f"not reached inside the {depths} (hits and misses separate)"
-        return f"in ({row['bracket_low_mm']:g}, {row['bracket_high_mm']:g}] mm (hits and misses separate)"
-    if row["status"] == "all_hit":
-        return "≤ smallest tested depth (every crack found)"
-    if row["status"] == "below_grid":
-        return "< smallest tested depth"
-    if row["status"] == "beyond_grid":
-        return f"not reached inside the {depths}"
-    if row["status"] == "not_increasing":
-        return "POD does not rise with depth"
-    return "no crack found"
-
-
-def a90_95_text(row) -> str:
-    """a90/95 of a POD row as a table cell."""
-    if row["status"] in ("fitted", "below_grid"):
-        return f"{row['a90_95_mm']:.3f}" if np.isfinite(row["a90_95_mm"]) else "beyond the tested depths"
-    return "—"
-
-
-def capability_table(metrics: pd.DataFrame, pods: pd.DataFrame, rows: pd.DataFrame) -> pd.DataFrame:
-    """Readable table of ``rows`` (metric rows) with their a90 and a90/95 cells."""
-    keys = [*DETECTOR_KEYS, "fa_target"]
-    m = rows.merge(pods, on=keys, how="left")
-    out = m[["variant", "folds", "features", "protocol", "snr_db", "detector", "channel_set", "baseline",
-             "balanced_accuracy", "false_alarm_rate", "detection_rate", "roc_auc"]].copy()
-    out["snr_db"] = [f"{v:g}" for v in out["snr_db"]]
-    out["a90 [mm]"] = [a90_text(r) for _, r in m.iterrows()]
-    out["a90/95 [mm]"] = [a90_95_text(r) for _, r in m.iterrows()]
-    return out
-
-
-def _markdown(df: pd.DataFrame) -> list[str]:
-    def cell(v):
-        return f"{v:.3f}" if isinstance(v, (float, np.floating)) else str(v)
-    lines = ["| " + " | ".join(map(str, df.columns)) + " |", "|" + "---|" * df.shape[1]]
-    lines += ["| " + " | ".join(cell(v) for v in r) + " |" for r in df.itertuples(index=False)]
-    return lines + [""]
-
-
 def recall_columns(metrics: pd.DataFrame) -> list[str]:
     """The ``recall_<q>mm`` columns, by depth."""
     cols = [c for c in metrics.columns if c.startswith("recall_")]
     return sorted(cols, key=lambda c: float(c[len("recall_"):-2]))
-
-
-HEADLINE_KEYS = ["variant", "folds", "features", "snr_db"]
-"""The headline table's rows: the best detector over both training protocols for each."""
-
-
-def headline_table(metrics: pd.DataFrame, pods: pd.DataFrame, alpha: float) -> pd.DataFrame:
-    """a90 per variant: the best detector of each variant, folds, feature set and noise level at ``alpha``."""
-    best = best_detectors(metrics, alpha, HEADLINE_KEYS)
-    order = {v: i for i, v in enumerate(pd.unique(metrics["variant"]))}
-    best = (best.assign(_order=best["variant"].map(order))
-            .sort_values(["_order", "folds", "features", "snr_db"], ascending=[True, True, True, False])
-            .drop(columns="_order"))
-    t = capability_table(metrics, pods, best)
-    return t[["variant", "folds", "features", "snr_db", "a90 [mm]", "a90/95 [mm]", "balanced_accuracy", "roc_auc",
-              "detector", "channel_set", "baseline", "protocol"]]
-
-
-def variants_sentence(metrics: pd.DataFrame, pods: pd.DataFrame, alpha: float) -> str:
-    """What the variants' difference (realistic errors against idealised gears) does to detection:
-    the best balanced accuracy and a90 of each variant, per feature set and noise level, on the
-    ``leave_one_specimen_out`` folds if present (a new gearbox), as Markdown bullets."""
-    best = best_detectors(metrics, alpha, HEADLINE_KEYS)
-    variants = list(pd.unique(metrics["variant"]))
-    if len(variants) < 2:
-        return ""
-    folds = "leave_one_specimen_out" if "leave_one_specimen_out" in set(best["folds"]) else best["folds"].iloc[0]
-    best = best.merge(pods, on=[*DETECTOR_KEYS, "fa_target"], how="left")
-    lines = [f"What the variants do to detection (best detector, {alpha:.0%} false alarms, {folds} folds; "
-             f"balanced accuracy and a90 [mm], {' → '.join(variants)}):", ""]
-    for fset in pd.unique(best["features"]):
-        sel = best[(best["folds"] == folds) & (best["features"] == fset)]
-        cells = []
-        for lv in sorted(pd.unique(sel["snr_db"]), reverse=True):
-            at = {r["variant"]: r for _, r in sel[sel["snr_db"] == lv].iterrows()}
-            cells.append(f"{lv:g} dB " + " → ".join(
-                f"{at[v]['balanced_accuracy']:.3f} (a90 {a90_text(at[v])})" if v in at else "— (no such features)"
-                for v in variants))
-        lines.append(f"- `{fset}` features: " + "; ".join(cells))
-    return "\n".join(lines)
-
-
-def detection_markdown(metrics: pd.DataFrame, pods: pd.DataFrame, alpha: float,
-                       reference: tuple[str, str], level: int = 2) -> str:
-    """The detection-capability section of ``summary.md`` (and of the dataset card).
-
-    It leads with a90 per variant (:func:`headline_table`) and what the variants' difference
-    does to detection, then per variant the best detector per protocol, the reference, the best
-    of each family and the detection rate per crack depth.
-
-    Parameters
-    ----------
-    metrics, pods : DataFrame
-        :func:`detection_metrics` and :func:`pod_table`.
-    alpha : float
-        Target false-alarm rate of the headline tables.
-    reference : (detector, channel)
-        The pre-specified textbook detector reported beside the best.
-    level : int
-        Markdown level of the section's heading; its sub-headings are one level below.
-    """
-    h, sub, subsub = "#" * level, "#" * (level + 1), "#" * (level + 2)
-    at = metrics[np.isclose(metrics["fa_target"], alpha)]
-    lines = [f"{h} Detection capability (target false-alarm rate {alpha:.0%})", "",
-             "Each detector alarms when its score exceeds a threshold set on out-of-fold scores of the "
-             "healthy *training* runs for the target false-alarm rate; the test runs never set a threshold. "
-             "Folds: `group_by_run` (no run on both sides) or `leave_one_specimen_out` (one gear pair, its "
-             "whole crack growth history, held out: a new gearbox). Features: `standard` (each window "
-             "alone) or `specimen_baseline` (with the window's change from its own specimen's healthy "
-             "baseline record: NA4*, NB4*, residual and difference signals of TSA minus the baseline's TSA, "
-             "each indicator's change). `healthy_only` detectors (indicator thresholds, Mahalanobis / "
-             "Hotelling T², one-class models) see healthy training runs only; `group_by_run` detectors are "
-             "classifiers trained on healthy and cracked runs. Balanced accuracy = (1 − false-alarm rate + "
-             "detection rate) / 2 on the test runs; a90 is the crack depth found with probability 0.9 and "
-             "a90/95 its one-sided 95 % likelihood-ratio upper bound (MIL-HDBK-1823A hit/miss, logit in ln "
-             "depth), never extrapolated beyond the tested depths.", "",
-             f"{sub} a90 per variant: the best detector", ""]
-    lines += _markdown(headline_table(metrics, pods, alpha))
-    lines += ["The best of many detectors is chosen on the same test folds it is scored on, so its "
-              "figures are optimistic by the selection; the textbook reference below is fixed in advance.", ""]
-    sentence = variants_sentence(metrics, pods, alpha)
-    if sentence:
-        lines += [sentence, ""]
-    rec = recall_columns(metrics)
-    for variant in pd.unique(metrics["variant"]):
-        m = metrics[metrics["variant"] == variant]
-        best = best_detectors(m, alpha)
-        va = at[at["variant"] == variant]
-        ref = va[(va["detector"] == reference[0]) & (va["channel_set"] == reference[1])
-                 & (va["baseline"] == "global") & (va["features"] == "standard")]
-        lines += [f"{sub} Variant `{variant}`", "", f"{subsub} Best detector per protocol and noise level", ""]
-        lines += _markdown(capability_table(m, pods, best))
-        if len(ref):
-            lines += [f"{subsub} Reference: {reference[0]} of {reference[1]}, fixed in advance", ""]
-            lines += _markdown(capability_table(m, pods, ref.sort_values(["folds", "snr_db"], ascending=[True, False])))
-        per_family = (va.sort_values(["balanced_accuracy", "roc_auc"], ascending=False)
-                      .groupby(["family", "snr_db"], sort=False).head(1)
-                      .sort_values(["snr_db", "balanced_accuracy"], ascending=[False, False]))
-        lines += [f"{subsub} Best of each detector family", ""]
-        lines += _markdown(capability_table(m, pods, per_family))
-        lines += [f"{subsub} Where detection fails: detection rate per crack depth of the best detectors", ""]
-        lines += _markdown(best[["folds", "features", "protocol", "snr_db", "detector", "channel_set",
-                                 "false_alarm_rate", *rec]]
-                           .assign(snr_db=[f"{v:g}" for v in best["snr_db"]])
-                           .rename(columns={c: c[len("recall_"):].replace("mm", " mm") for c in rec}))
-        lines += [_gap_sentence(best, rec), ""]
-    return "\n".join(lines)
-
-
-def _gap_sentence(best: pd.DataFrame, rec: list[str]) -> str:
-    """What keeps the best detector from perfect detection, from its own numbers."""
-    if not len(best) or not rec:
-        return ""
-    per_level = (best.sort_values("balanced_accuracy", ascending=False).groupby("snr_db").head(1)
-                 .sort_values("snr_db", ascending=False))
-    top = per_level.iloc[0]
-    weak = [c[len("recall_"):-2] for c in rec if top[c] < 0.5]
-    parts = [f"At {top['snr_db']:g} dB the best detector ({top['detector']}, {top['channel_set']}, "
-             f"{top['protocol']}, {top['features']} features, {top['folds']} folds) finds {top[rec[-1]]:.0%} of the {rec[-1][len('recall_'):-2]} mm windows but "
-             f"{top[rec[0]]:.0%} of the {rec[0][len('recall_'):-2]} mm ones"]
-    if weak:
-        parts.append(f"cracks of {', '.join(weak)} mm are found in fewer than half of the windows: the gap to "
-                     "perfect detection is the small cracks, whose signature stays inside the healthy scatter "
-                     "(variation between runs and sensor noise) at this false-alarm rate")
-    if len(per_level) > 1:
-        low = per_level.iloc[-1]
-        parts.append(f"at {low['snr_db']:g} dB the best balanced accuracy falls to {low['balanced_accuracy']:.3f} "
-                     f"(from {top['balanced_accuracy']:.3f}): noise buries more of the signature")
-    return "; ".join(parts) + "."

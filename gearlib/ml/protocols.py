@@ -22,7 +22,7 @@ measures memory, not generalisation. Protocols, all built on scikit-learn splitt
     baseline record (its own healthy record, used only by its own runs) is either.
 ``train_clean_test_noisy``
     The ``group_by_run`` folds, with the model trained on the cleanest noise level only and tested
-    at every noise level (the row selection is done by :mod:`gearlib.ml.benchmark`).
+    at every noise level (the row selection is done by :mod:`gearlib.ml.classifiers`).
 
 Inner (hyperparameter) splits use :func:`inner_cv`, a shuffled stratified group k-fold by run, so
 nested cross-validation never leaks across runs either.

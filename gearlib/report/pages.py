@@ -742,7 +742,7 @@ def detection_section(rep: HtmlReport, detections: pd.DataFrame, metrics: pd.Dat
                       curves: pd.DataFrame, reference: tuple[str, str] = ("fm4", "dte")) -> None:
     """The detection-capability part of the benchmark page (tables of `gearlib.ml.detection`): a90
     per variant first, then per variant the POD and ROC curves and the tables."""
-    from gearlib.ml import detection
+    from gearlib.ml import detection, findings
 
     alphas = sorted(pd.unique(metrics["fa_target"]))
     alpha = alphas[0]
@@ -761,20 +761,20 @@ def detection_section(rep: HtmlReport, detections: pd.DataFrame, metrics: pd.Dat
         "neither is extrapolated beyond the tested depths. The best detector is chosen on the same test "
         "folds it is scored on (optimistic by the selection); the reference, "
         f"{reference[0]} of {reference[1]}, is fixed in advance.")
-    rep.table("detection_headline", detection.headline_table(metrics, pods, alpha),
+    rep.table("detection_headline", findings.headline_table(metrics, pods, alpha),
               f"a90 per variant: the best detector of each variant, folds, feature set and noise level at a "
               f"target false-alarm rate of {alpha:.0%} (a90 and a90/95 [mm], balanced accuracy, ROC AUC).")
-    sentence = detection.variants_sentence(metrics, pods, alpha)
+    sentence = findings.variants_sentence(metrics, pods, alpha)
     if sentence:
         rep.paragraph(sentence.replace("\n- ", " ").replace("\n", " ").replace("`", ""))
     rec = detection.recall_columns(metrics)
     at = metrics[np.isclose(metrics["fa_target"], alpha)]
-    best = pd.concat([detection.best_detectors(metrics[metrics["variant"] == v], alpha, detection.HEADLINE_KEYS)
+    best = pd.concat([detection.best_detectors(metrics[metrics["variant"] == v], alpha, findings.HEADLINE_KEYS)
                       for v in pd.unique(metrics["variant"])])
     ref = at[(at["detector"] == reference[0]) & (at["channel_set"] == reference[1]) & (at["baseline"] == "global")
              & (at["features"] == "standard") & (at["folds"] == at["folds"].iloc[0])]
     chosen = pd.concat([best, ref]).drop_duplicates(subset=detection.DETECTOR_KEYS)
-    rep.table("detection_best", detection.capability_table(metrics, pods, chosen),
+    rep.table("detection_best", findings.capability_table(metrics, pods, chosen),
               f"Per variant, the best detector per folds, feature set and noise level, and the reference, at a "
               f"target false-alarm rate of {alpha:.0%}: balanced accuracy, realised false-alarm and detection "
               "rates on the test runs, ROC AUC, a90 and a90/95 [mm].")
@@ -792,7 +792,7 @@ def detection_section(rep: HtmlReport, detections: pd.DataFrame, metrics: pd.Dat
                      "fa_target", "false_alarm_rate", *rec]].rename(columns={c: c[len("recall_"):] for c in rec}),
               "Detection rate per crack depth [mm] of the same detectors at each target false-alarm rate, "
               "with the realised false-alarm rate on the healthy test runs.")
-    rep.table("detectors", detection.capability_table(metrics, pods, metrics),
+    rep.table("detectors", findings.capability_table(metrics, pods, metrics),
               "Every detector at every target false-alarm rate and noise level (realised rates on the "
               "test runs; a90 and a90/95 [mm])", collapsed=True)
 
@@ -812,7 +812,7 @@ def benchmark_report(
     ----------
     scores, summary, confusion : DataFrame
         ``data/benchmark/scores.parquet``, ``summary.parquet`` and ``confusion.parquet``
-        (columns of `gearlib.ml.benchmark`).
+        (columns of `gearlib.ml.classifiers` and `gearlib.ml.summary`).
     detection : mapping of str to DataFrame
         ``detections``, ``metrics``, ``pods`` and ``curves``: ``detections.parquet``,
         ``detection_metrics.parquet``, ``pod.parquet`` and ``pod_curves.parquet``
@@ -824,7 +824,7 @@ def benchmark_report(
     noisy_protocol : str
         Trained at the cleanest level, tested at every level.
     """
-    from gearlib.ml.benchmark import PRIMARY_METRIC, TIME_COLUMNS
+    from gearlib.ml.config import PRIMARY_METRIC, TIME_COLUMNS
 
     metrics = {t: PRIMARY_METRIC[t] for t in PRIMARY_METRIC if t in set(scores["task"])}
     clean = _clean_rows(scores)

@@ -190,6 +190,40 @@ def order_amplitudes(x, fs_hz: float, speed_rpm: float, orders) -> np.ndarray:
     return line_amplitudes(frequencies, amplitude, np.rint(bins) * (frequencies[1] - frequencies[0]))
 
 
+def order_spectrum(x, fs_hz: float, speed_rpm: float, n_orders: int) -> np.ndarray:
+    """Log10 amplitude spectrum of a window at pinion shaft orders 1..n_orders.
+
+    Unlike :func:`order_amplitudes`, which refuses a record that is not a whole number of
+    periods, this reads the bin nearest each order: the dataset's windows, cut from tacho pulse
+    to pulse with a margin of a few samples each side (``tacho_windows``), hold a little more
+    than their whole revolutions (up to 1.0475 revolutions in the tiny dataset), which
+    :func:`order_amplitudes` would refuse; on a record of whole revolutions both read the same
+    bin. The benchmark's spectrum model takes these values as its inputs.
+
+    Parameters
+    ----------
+    x : ndarray
+        One window of one channel [unit of the channel], a whole number of pinion revolutions.
+    fs_hz : float
+        Sampling rate [Hz].
+    speed_rpm : float
+        Pinion speed [rpm]; order k is the line at k * speed_rpm / 60 [Hz].
+    n_orders : int
+        Number of orders kept.
+
+    Returns
+    -------
+    ndarray
+        ``log10`` of the amplitude [unit of the channel] at the FFT bin nearest each order
+        (:func:`amplitude_spectrum` with a rectangular window, exact for whole
+        revolutions), floored at 1e-12 times the window's largest line so a zero line stays
+        finite.
+    """
+    freqs, amplitude = amplitude_spectrum(np.asarray(x, dtype=float), fs_hz, window="boxcar")
+    lines = line_amplitudes(freqs, amplitude, np.arange(1, n_orders + 1) * shaft_frequency_hz(speed_rpm))
+    return np.log10(np.maximum(lines, 1e-12 * max(amplitude.max(), np.finfo(float).tiny)))
+
+
 def sideband_amplitudes(frequencies_hz: np.ndarray, amplitude: np.ndarray, speed_rpm: float,
                         teeth_pinion: int, harmonic: int = 1,
                         orders: int = SER_SIDEBANDS) -> tuple[np.ndarray, np.ndarray]:

@@ -1,4 +1,4 @@
-# The fault-classifier benchmark on the published dataset (gearlib.ml.benchmark): nested cross-validated
+# The fault-classifier benchmark on the published dataset (gearlib.ml.stage): nested cross-validated
 # scores under each protocol, confusion matrices, the summary and the saved models; detectors
 # at a fixed false-alarm rate and their probability of detection (gearlib.ml.detection, gearlib.ml.pod).
 

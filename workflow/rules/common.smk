@@ -77,7 +77,7 @@ VARIANT_CONFIGS = variant_configs(config)
 
 # After the variants' own checks: the classifier experiments' variant must be one of them.
 CLASSIFIER_VARIANT = config["benchmark"].get("classifier_variant")
-if len(config["variants"]) > 1 and CLASSIFIER_VARIANT not in config["variants"]:  # as gearlib.ml.classifier_variant_of
+if len(config["variants"]) > 1 and CLASSIFIER_VARIANT not in config["variants"]:  # as gearlib.ml.config.classifier_variant_of
     raise ParameterError(f"benchmark.classifier_variant = {CLASSIFIER_VARIANT!r} must be one of variants = "
                          f"{config['variants']} (the classifier experiments run on one variant)")
 

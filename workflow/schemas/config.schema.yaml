@@ -282,8 +282,8 @@ properties:
   benchmark:
     type: object
     additionalProperties: false
-    description: "the fault-classifier benchmark (gearlib.ml.benchmark); grids and experiments are checked
-                  again, with the allowed names, by gearlib.ml.benchmark.BenchmarkConfig"
+    description: "the fault-classifier benchmark (gearlib.ml.stage); grids and experiments are checked
+                  again, with the allowed names, by gearlib.ml.config.BenchmarkConfig"
     properties:
       seed: {type: integer, minimum: 0, maximum: 4294967295, default: 0,
              description: "random_state of every splitter and model"}
@@ -332,7 +332,7 @@ properties:
         type: object
         additionalProperties: false
         description: "detectors alarming at a fixed false-alarm rate, and their POD (gearlib.ml.detection);
-                      names are checked again against the dataset's features by DetectionConfig"
+                      names are checked again against the dataset's features by gearlib.ml.config.DetectionConfig"
         properties:
           false_alarm_rates: {type: array, minItems: 1, uniqueItems: true, default: [0.01, 0.05],
                               items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.5},

@@ -6,7 +6,7 @@ sys.stderr = open(snakemake.log[0], "w", buffering=1)
 
 from pathlib import Path
 
-from gearlib.ml.benchmark import write_benchmark
+from gearlib.ml.stage import write_benchmark
 
 paths = write_benchmark(snakemake.input.features, Path(snakemake.output.scores).parent,
                         snakemake.params.benchmark, windows_path=snakemake.input.windows,

@@ -1,0 +1,230 @@
+"""The benchmark's configuration: the ``benchmark`` section and its ``detection`` subsection, validated.
+
+It holds the names the benchmark's tables and documents use (metrics, the primary metric per
+task, the non-deterministic time columns, the detector families, their training protocols,
+folds and feature sets), the experiments of the classifier benchmark (:class:`Experiment`,
+:class:`BenchmarkConfig`) and the detection benchmark's settings (:class:`DetectionConfig`).
+Task and model names are those of :mod:`gearlib.ml.models`, which builds the models; the
+hyperparameter grids are checked against the pipelines it builds.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+from dataclasses import dataclass, field
+from typing import Sequence
+
+from gearlib.core.parameters import ParameterError
+from gearlib.ml import pod
+from gearlib.ml.models import MODELS, ONE_CLASS, TASKS, build_model
+from gearlib.ml.protocols import PROTOCOLS
+from gearlib.signals.features import BASELINE_FEATURE_NAMES
+
+TIME_COLUMNS = ("fit_time_s", "predict_time_s")
+"""The only non-deterministic columns of the scores table."""
+CLASSIFICATION_METRICS = ("accuracy", "balanced_accuracy", "f1_macro", "roc_auc")
+"""``roc_auc`` is scored for detection only (of the decision function, or the cracked-class
+probability), NaN for severity."""
+REGRESSION_METRICS = ("mae_mm", "r2")
+PRIMARY_METRIC = {"detection": "balanced_accuracy", "severity": "balanced_accuracy", "regression": "mae_mm"}
+
+SUPERVISED = ("linear", "knn", "svm_rbf", "random_forest", "hist_gb", "spectrum_linear", "minirocket")
+"""Supervised detectors (models of :mod:`gearlib.ml.models`; ``spectrum_linear`` on the order spectra of
+the raw windows, ``minirocket`` on the raw windows, the others on the feature table)."""
+WINDOW_MODELS = ("minirocket",)
+"""Supervised detectors on the raw windows."""
+BASELINES = ("global", "condition")
+PROTOCOL = {"threshold": "healthy_only", **{m: "healthy_only" for m in ONE_CLASS},
+            **{m: "group_by_run" for m in SUPERVISED}}
+"""Training protocol of each detector family."""
+FOLDS = ("group_by_run", "leave_one_specimen_out")
+"""Outer folds of the detection benchmark (:func:`gearlib.ml.protocols.outer_splits`)."""
+FEATURE_SETS = ("standard", "specimen_baseline")
+"""``standard``: the features of the window alone; ``specimen_baseline``: the healthy-only
+detectors on the baseline-relative indicators (``baseline_indicators``, of
+:data:`gearlib.signals.features.BASELINE_FEATURE_NAMES`) in place of ``indicators``, the classifiers on
+the window's features and the baseline-relative ones."""
+
+
+# ---------------------------------------------------------------------------------------------
+# The classifier benchmark
+# ---------------------------------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class Experiment:
+    """One block of the benchmark: every combination of its lists is evaluated.
+
+    ``noise_levels`` is ``"clean"`` (train and test at the highest ``snr_db``) or ``"all"`` (train
+    and test at each level in turn); the ``train_clean_test_noisy`` protocol always trains at the
+    clean level and tests at every level. ``channel_sets`` entries are ``"all"`` (every channel),
+    ``"each"`` (every channel on its own) or a channel name.
+    """
+
+    name: str
+    tasks: tuple[str, ...]
+    models: tuple[str, ...]
+    protocols: tuple[str, ...]
+    channel_sets: tuple[str, ...] = ("all",)
+    noise_levels: str = "clean"
+
+
+@dataclass(frozen=True)
+class BenchmarkConfig:
+    """The ``benchmark`` section of the config (see ``config/config.yaml`` for each key)."""
+
+    seed: int = 0
+    outer_folds: int = 5
+    inner_folds: int = 3
+    spectrum_orders: int = 80
+    grids: dict = field(default_factory=dict)
+    experiments: tuple[Experiment, ...] = ()
+    save_models: dict = field(default_factory=dict)
+    detection: dict = field(default_factory=dict)
+    """The ``detection`` subsection, validated by :class:`DetectionConfig`."""
+    classifier_variant: str = ""
+    """The dataset variant the classifier experiments and saved models use (:func:`classifier_variant_of`)."""
+
+    @classmethod
+    def from_dict(cls, section: dict) -> "BenchmarkConfig":
+        """Validate the ``benchmark`` config section and build the config."""
+        section = dict(section)
+        experiments = []
+        for raw in section.pop("experiments", []):
+            raw = dict(raw)
+            missing = [k for k in ("name", "tasks", "models", "protocols") if k not in raw]
+            if missing:
+                raise ParameterError(f"benchmark experiment {raw.get('name', '?')!r} lacks keys {missing}")
+            exp = Experiment(
+                name=str(raw.pop("name")),
+                tasks=tuple(raw.pop("tasks")),
+                models=tuple(raw.pop("models")),
+                protocols=tuple(raw.pop("protocols")),
+                channel_sets=tuple(raw.pop("channel_sets", ("all",))),
+                noise_levels=str(raw.pop("noise_levels", "clean")),
+            )
+            if raw:
+                raise ParameterError(f"benchmark experiment {exp.name!r}: unknown keys {sorted(raw)}")
+            _check_names(f"experiment {exp.name!r} tasks", exp.tasks, TASKS)
+            _check_names(f"experiment {exp.name!r} models", exp.models, MODELS)
+            _check_names(f"experiment {exp.name!r} protocols", exp.protocols, PROTOCOLS)
+            if exp.noise_levels not in ("clean", "all"):
+                raise ParameterError(f"benchmark experiment {exp.name!r}: noise_levels must be 'clean' or 'all', "
+                                     f"got {exp.noise_levels!r}")
+            experiments.append(exp)
+        cfg = cls(
+            seed=int(section.pop("seed", 0)),
+            outer_folds=int(section.pop("outer_folds", 5)),
+            inner_folds=int(section.pop("inner_folds", 3)),
+            spectrum_orders=int(section.pop("spectrum_orders", 80)),
+            grids=dict(section.pop("grids", {})),
+            experiments=tuple(experiments),
+            save_models=dict(section.pop("save_models", {})),
+            detection=dict(section.pop("detection", None) or {}),
+            classifier_variant=str(section.pop("classifier_variant", "")),
+        )
+        if section:
+            raise ParameterError(f"benchmark: unknown keys {sorted(section)}")
+        if not cfg.experiments:
+            raise ParameterError("benchmark experiments: at least one experiment is needed")
+        if cfg.outer_folds < 2 or cfg.inner_folds < 2:
+            raise ParameterError("benchmark outer_folds and inner_folds must be >= 2")
+        if cfg.spectrum_orders < 1:
+            raise ParameterError(f"benchmark spectrum_orders must be >= 1, got {cfg.spectrum_orders}")
+        for kind in cfg.grids:
+            if kind not in ("classification", "regression"):
+                raise ParameterError(f"benchmark grids: keys must be 'classification' or 'regression', got {kind!r}")
+            _check_names(f"grids.{kind}", tuple(cfg.grids[kind]), MODELS)
+            task = "regression" if kind == "regression" else "detection"
+            for model, grid in cfg.grids[kind].items():
+                known = build_model(model, task, 0).get_params()
+                bad = [k for k in (grid or {}) if k not in known]
+                if bad:
+                    raise ParameterError(f"benchmark grids.{kind}.{model}: unknown parameters {bad}; the "
+                                         f"pipeline has {sorted(k for k in known if '__' in k)}")
+        _check_names("save_models tasks", tuple(cfg.save_models.get("tasks", ())), TASKS)
+        _check_names("save_models models", tuple(cfg.save_models.get("models", ())), MODELS)
+        return cfg
+
+
+def classifier_variant_of(cfg: BenchmarkConfig, variants: Sequence[str]) -> str:
+    """The variant the classifier experiments run on: ``benchmark.classifier_variant``, or the
+    only variant of a dataset built with one."""
+    variants = list(variants)
+    if len(variants) == 1:
+        return variants[0]
+    if cfg.classifier_variant not in variants:
+        raise ParameterError(f"benchmark.classifier_variant = {cfg.classifier_variant!r} must be one of the "
+                             f"dataset's variants {variants}")
+    return cfg.classifier_variant
+
+
+def _check_names(what: str, names: Sequence[str], allowed: Sequence[str]) -> None:
+    bad = [n for n in names if n not in allowed]
+    if bad:
+        raise ParameterError(f"benchmark {what}: {bad} not in the allowed {tuple(allowed)}")
+
+
+# ---------------------------------------------------------------------------------------------
+# The detection benchmark
+# ---------------------------------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class DetectionConfig:
+    """The ``benchmark.detection`` section of the config (see ``config/config.yaml``)."""
+
+    false_alarm_rates: tuple[float, ...] = (0.01, 0.05)
+    indicators: tuple[str, ...] = ("fm4", "na4", "nb4", "m6a", "m8a", "er", "kurtosis", "ser")
+    one_class: tuple[str, ...] = ONE_CLASS
+    one_class_channel_sets: tuple[str, ...] = ("all", "dte")
+    supervised: tuple[str, ...] = ("linear", "spectrum_linear")
+    baselines: tuple[str, ...] = BASELINES
+    pod_link: str = "logit"
+    pod_scale: str = "log"
+    reference: tuple[str, str] = ("fm4", "dte")
+    minirocket_kernels: int = 10000
+    folds: tuple[str, ...] = ("leave_one_specimen_out",)
+    feature_sets: tuple[str, ...] = FEATURE_SETS
+    baseline_indicators: tuple[str, ...] = ("na4_star", "nb4_star", "residual_bl_kurtosis", "difference_bl_kurtosis",
+                                            "residual_bl_energy", "difference_bl_energy", "delta_fm4", "delta_ser")
+    baselines_with_specimen: tuple[str, ...] = ("global",)
+
+    @classmethod
+    def from_dict(cls, section: dict | None, feature_names: Sequence[str]) -> "DetectionConfig":
+        """Validate the section (``None``: every default) against the dataset's feature names."""
+        section = dict(section or {})
+        known = {f for f in cls.__dataclass_fields__}
+        bad = sorted(set(section) - known)
+        if bad:
+            raise ParameterError(f"benchmark.detection: unknown keys {bad}; allowed {sorted(known)}")
+        cfg = cls(**{k: (tuple(v) if isinstance(v, list) else v) for k, v in section.items()})
+        for what, names, allowed in (("indicators", cfg.indicators, tuple(feature_names)),
+                                     ("one_class", cfg.one_class, ONE_CLASS),
+                                     ("supervised", cfg.supervised, SUPERVISED),
+                                     ("baselines", cfg.baselines, BASELINES),
+                                     ("folds", cfg.folds, FOLDS),
+                                     ("feature_sets", cfg.feature_sets, FEATURE_SETS),
+                                     ("baseline_indicators", cfg.baseline_indicators, BASELINE_FEATURE_NAMES),
+                                     ("baselines_with_specimen", cfg.baselines_with_specimen, cfg.baselines)):
+            wrong = [n for n in names if n not in allowed]
+            if wrong:
+                raise ParameterError(f"benchmark.detection.{what}: {wrong} not in the allowed {allowed}")
+        if not cfg.indicators:
+            raise ParameterError("benchmark.detection.indicators: at least one indicator is needed")
+        if not cfg.folds or not cfg.feature_sets:
+            raise ParameterError("benchmark.detection: folds and feature_sets need at least one value each")
+        if not cfg.false_alarm_rates or any(not 0.0 < a < 0.5 for a in cfg.false_alarm_rates):
+            raise ParameterError(f"benchmark.detection.false_alarm_rates must lie in (0, 0.5), "
+                                 f"got {list(cfg.false_alarm_rates)}")
+        if len(cfg.reference) != 2 or cfg.reference[0] not in cfg.indicators:
+            raise ParameterError(f"benchmark.detection.reference must be [indicator, channel] with the indicator "
+                                 f"in indicators, got {list(cfg.reference)}")
+        if "minirocket" in cfg.supervised and importlib.util.find_spec("aeon") is None:
+            raise ParameterError("benchmark.detection.supervised lists minirocket, which needs aeon: "
+                                 'pip install -e ".[timeseries]"')
+        if not 84 <= cfg.minirocket_kernels <= 100000:
+            raise ParameterError(f"benchmark.detection.minirocket_kernels must lie in [84, 100000] (84 "
+                                 f"kernels a dilation), got {cfg.minirocket_kernels}")
+        if cfg.pod_link not in pod.LINKS or cfg.pod_scale not in pod.SCALES:
+            raise ParameterError(f"benchmark.detection: pod_link must be one of {pod.LINKS}, pod_scale one "
+                                 f"of {pod.SCALES}")
+        return cfg

@@ -1,0 +1,197 @@
+"""The detection findings: a90 texts, the headline and capability tables, the sentences, and the section they make.
+
+:func:`detection_markdown` renders ``gearlib/templates/detection_findings.md.j2``: the section of
+the benchmark's ``summary.md`` and, one heading level down, of the dataset card;
+:func:`findings_markdown` gives it for the benchmark's settings. The HTML benchmark page shows
+the same tables (:func:`headline_table`, :func:`capability_table`) and sentence
+(:func:`variants_sentence`).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+from gearlib.core.templates import render
+from gearlib.ml.config import DetectionConfig
+from gearlib.ml.detection import DETECTOR_KEYS, best_detectors, recall_columns
+
+
+def a90_text(row) -> str:
+    """a90 of a POD row as a table cell, never extrapolated (see :data:`gearlib.ml.pod.STATUSES`)."""
+    depths = "tested depths"
+    if row["status"] == "fitted":
+        return f"{row['a90_mm']:.3f}"
+    if row["status"] == "separated":
+        if not np.isfinite(row["bracket_high_mm"]):
+            return f"not reached inside the {depths} (hits and misses separate)"
+        return f"in ({row['bracket_low_mm']:g}, {row['bracket_high_mm']:g}] mm (hits and misses separate)"
+    if row["status"] == "all_hit":
+        return "≤ smallest tested depth (every crack found)"
+    if row["status"] == "below_grid":
+        return "< smallest tested depth"
+    if row["status"] == "beyond_grid":
+        return f"not reached inside the {depths}"
+    if row["status"] == "not_increasing":
+        return "POD does not rise with depth"
+    return "no crack found"
+
+
+def a90_95_text(row) -> str:
+    """a90/95 of a POD row as a table cell."""
+    if row["status"] in ("fitted", "below_grid"):
+        return f"{row['a90_95_mm']:.3f}" if np.isfinite(row["a90_95_mm"]) else "beyond the tested depths"
+    return "—"
+
+
+def capability_table(metrics: pd.DataFrame, pods: pd.DataFrame, rows: pd.DataFrame) -> pd.DataFrame:
+    """Readable table of ``rows`` (metric rows) with their a90 and a90/95 cells."""
+    keys = [*DETECTOR_KEYS, "fa_target"]
+    m = rows.merge(pods, on=keys, how="left")
+    out = m[["variant", "folds", "features", "protocol", "snr_db", "detector", "channel_set", "baseline",
+             "balanced_accuracy", "false_alarm_rate", "detection_rate", "roc_auc"]].copy()
+    out["snr_db"] = [f"{v:g}" for v in out["snr_db"]]
+    out["a90 [mm]"] = [a90_text(r) for _, r in m.iterrows()]
+    out["a90/95 [mm]"] = [a90_95_text(r) for _, r in m.iterrows()]
+    return out
+
+
+def _cell(v) -> str:
+    """A table cell: a float with 3 decimals, anything else as ``str``."""
+    return f"{v:.3f}" if isinstance(v, (float, np.floating)) else str(v)
+
+
+def _cells(df: pd.DataFrame) -> dict[str, list]:
+    """``df`` formatted for the ``markdown_table`` filter: its header and rows of :func:`_cell` texts."""
+    return {"header": [str(c) for c in df.columns],
+            "rows": [[_cell(v) for v in r] for r in df.itertuples(index=False)]}
+
+
+HEADLINE_KEYS = ["variant", "folds", "features", "snr_db"]
+"""The headline table's rows: the best detector over both training protocols for each."""
+
+
+def headline_table(metrics: pd.DataFrame, pods: pd.DataFrame, alpha: float) -> pd.DataFrame:
+    """a90 per variant: the best detector of each variant, folds, feature set and noise level at ``alpha``."""
+    best = best_detectors(metrics, alpha, HEADLINE_KEYS)
+    order = {v: i for i, v in enumerate(pd.unique(metrics["variant"]))}
+    best = (best.assign(_order=best["variant"].map(order))
+            .sort_values(["_order", "folds", "features", "snr_db"], ascending=[True, True, True, False])
+            .drop(columns="_order"))
+    t = capability_table(metrics, pods, best)
+    return t[["variant", "folds", "features", "snr_db", "a90 [mm]", "a90/95 [mm]", "balanced_accuracy", "roc_auc",
+              "detector", "channel_set", "baseline", "protocol"]]
+
+
+def variants_sentence(metrics: pd.DataFrame, pods: pd.DataFrame, alpha: float) -> str:
+    """What the variants' difference (realistic errors against idealised gears) does to detection:
+    the best balanced accuracy and a90 of each variant, per feature set and noise level, on the
+    ``leave_one_specimen_out`` folds if present (a new gearbox), as Markdown bullets."""
+    best = best_detectors(metrics, alpha, HEADLINE_KEYS)
+    variants = list(pd.unique(metrics["variant"]))
+    if len(variants) < 2:
+        return ""
+    folds = "leave_one_specimen_out" if "leave_one_specimen_out" in set(best["folds"]) else best["folds"].iloc[0]
+    best = best.merge(pods, on=[*DETECTOR_KEYS, "fa_target"], how="left")
+    lines = [f"What the variants do to detection (best detector, {alpha:.0%} false alarms, {folds} folds; "
+             f"balanced accuracy and a90 [mm], {' → '.join(variants)}):", ""]
+    for fset in pd.unique(best["features"]):
+        sel = best[(best["folds"] == folds) & (best["features"] == fset)]
+        cells = []
+        for lv in sorted(pd.unique(sel["snr_db"]), reverse=True):
+            at = {r["variant"]: r for _, r in sel[sel["snr_db"] == lv].iterrows()}
+            cells.append(f"{lv:g} dB " + " → ".join(
+                f"{at[v]['balanced_accuracy']:.3f} (a90 {a90_text(at[v])})" if v in at else "— (no such features)"
+                for v in variants))
+        lines.append(f"- `{fset}` features: " + "; ".join(cells))
+    return "\n".join(lines)
+
+
+def detection_markdown(metrics: pd.DataFrame, pods: pd.DataFrame, alpha: float,
+                       reference: tuple[str, str], level: int = 2) -> str:
+    """The detection-capability section of ``summary.md`` (and of the dataset card), from
+    ``gearlib/templates/detection_findings.md.j2``.
+
+    It leads with a90 per variant (:func:`headline_table`) and what the variants' difference
+    does to detection, then per variant the best detector per protocol, the reference, the best
+    of each family and the detection rate per crack depth.
+
+    Parameters
+    ----------
+    metrics, pods : DataFrame
+        :func:`gearlib.ml.detection.detection_metrics` and :func:`gearlib.ml.detection.pod_table`.
+    alpha : float
+        Target false-alarm rate of the headline tables.
+    reference : (detector, channel)
+        The pre-specified textbook detector reported beside the best.
+    level : int
+        Markdown level of the section's heading; its sub-headings are one level below.
+    """
+    h, sub, subsub = "#" * level, "#" * (level + 1), "#" * (level + 2)
+    at = metrics[np.isclose(metrics["fa_target"], alpha)]
+    rec = recall_columns(metrics)
+    variants = []
+    for variant in pd.unique(metrics["variant"]):
+        m = metrics[metrics["variant"] == variant]
+        best = best_detectors(m, alpha)
+        va = at[at["variant"] == variant]
+        ref = va[(va["detector"] == reference[0]) & (va["channel_set"] == reference[1])
+                 & (va["baseline"] == "global") & (va["features"] == "standard")]
+        per_family = (va.sort_values(["balanced_accuracy", "roc_auc"], ascending=False)
+                      .groupby(["family", "snr_db"], sort=False).head(1)
+                      .sort_values(["snr_db", "balanced_accuracy"], ascending=[False, False]))
+        rates = (best[["folds", "features", "protocol", "snr_db", "detector", "channel_set", "false_alarm_rate", *rec]]
+                 .assign(snr_db=[f"{v:g}" for v in best["snr_db"]])
+                 .rename(columns={c: c[len("recall_"):].replace("mm", " mm") for c in rec}))
+        variants.append({
+            "name": variant,
+            "best": _cells(capability_table(m, pods, best)),
+            "reference": (_cells(capability_table(m, pods, ref.sort_values(["folds", "snr_db"], ascending=[True, False])))
+                          if len(ref) else None),
+            "family": _cells(capability_table(m, pods, per_family)),
+            "rates": _cells(rates),
+            "gap": _gap_sentence(best, rec),
+        })
+    return render("detection_findings.md.j2", h=h, sub=sub, subsub=subsub, rate=f"{alpha:.0%}",
+                  headline=_cells(headline_table(metrics, pods, alpha)),
+                  sentence=variants_sentence(metrics, pods, alpha), variants=variants, reference=reference)
+
+
+def findings_markdown(metrics: pd.DataFrame, pods: pd.DataFrame, cfg: DetectionConfig, level: int = 2) -> str:
+    """The detection findings as the benchmark's settings define them: :func:`detection_markdown` at
+    the smallest target false-alarm rate of ``cfg``, with its reference detector.
+
+    This is the one text ``summary.md`` (``level=2``) and the dataset card (``level=3``) show.
+
+    Parameters
+    ----------
+    metrics, pods : DataFrame
+        ``detection_metrics.parquet`` and ``pod.parquet`` of the benchmark.
+    cfg : DetectionConfig
+        The ``benchmark.detection`` settings the tables were made with.
+    level : int
+        Markdown level of the section's heading.
+    """
+    return detection_markdown(metrics, pods, min(cfg.false_alarm_rates), cfg.reference, level=level)
+
+
+def _gap_sentence(best: pd.DataFrame, rec: list[str]) -> str:
+    """What keeps the best detector from perfect detection, from its own numbers."""
+    if not len(best) or not rec:
+        return ""
+    per_level = (best.sort_values("balanced_accuracy", ascending=False).groupby("snr_db").head(1)
+                 .sort_values("snr_db", ascending=False))
+    top = per_level.iloc[0]
+    weak = [c[len("recall_"):-2] for c in rec if top[c] < 0.5]
+    parts = [f"At {top['snr_db']:g} dB the best detector ({top['detector']}, {top['channel_set']}, "
+             f"{top['protocol']}, {top['features']} features, {top['folds']} folds) finds {top[rec[-1]]:.0%} of the {rec[-1][len('recall_'):-2]} mm windows but "
+             f"{top[rec[0]]:.0%} of the {rec[0][len('recall_'):-2]} mm ones"]
+    if weak:
+        parts.append(f"cracks of {', '.join(weak)} mm are found in fewer than half of the windows: the gap to "
+                     "perfect detection is the small cracks, whose signature stays inside the healthy scatter "
+                     "(variation between runs and sensor noise) at this false-alarm rate")
+    if len(per_level) > 1:
+        low = per_level.iloc[-1]
+        parts.append(f"at {low['snr_db']:g} dB the best balanced accuracy falls to {low['balanced_accuracy']:.3f} "
+                     f"(from {top['balanced_accuracy']:.3f}): noise buries more of the signature")
+    return "; ".join(parts) + "."

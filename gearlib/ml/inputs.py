@@ -1,0 +1,149 @@
+"""The benchmark's input tables: the dataset's long tables pivoted to one row per window.
+
+Inputs are wide tables, one row per (noise level, run, window): the condition indicators of a
+channel set (one channel, or all channels) as columns named ``<channel>__<feature>``, or, for the
+spectrum model, the log amplitude spectrum of each channel's raw window at integer shaft orders
+(``<channel>__order_<k>``, :func:`gearlib.signals.spectrum.order_spectrum`). Windows hold whole
+pinion revolutions (a tacho window a few samples more), so shaft order k falls on an exact FFT bin
+(or the bin nearest it) whatever the speed: the same column means the same physical line (mesh
+order z1, its sidebands z1 ± k) in every row.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Sequence
+
+import numpy as np
+import pandas as pd
+from scipy.signal import resample
+
+from gearlib.core.parameters import ParameterError
+from gearlib.signals.spectrum import order_spectrum
+
+KEYS = ("snr_db", "run_id", "window_id")
+META_COLUMNS = ("run_id", "window_id", "snr_db", "crack_depth_mm", "input_torque_Nm", "speed_rpm", "specimen")
+#: Operating-condition columns appended to the feature matrix for the baseline step, which drops them.
+CONDITION_COLUMNS = ("speed_rpm", "input_torque_Nm")
+
+
+@dataclass(frozen=True)
+class WideTable:
+    """Rows = (snr_db, run_id, window_id) sorted; ``X`` columns ``<channel>__<name>``.
+
+    Every noise level holds the same (run, window) keys in the same order, so positional fold
+    indices computed at one level apply to every level.
+    """
+
+    meta: pd.DataFrame
+    X: pd.DataFrame
+    channels: tuple[str, ...]
+    with_conditions: bool = False
+
+    def levels(self) -> np.ndarray:
+        """Noise levels [dB], ascending."""
+        return np.unique(self.meta["snr_db"].to_numpy())
+
+    def block(self, snr_db: float, channel_set: str) -> tuple[pd.DataFrame, pd.DataFrame]:
+        """Meta and feature columns of one noise level and channel set (``"all"`` or a channel).
+
+        A table made ``with_conditions`` gets :data:`CONDITION_COLUMNS` appended (for
+        :class:`gearlib.ml.models.TrainingBaseline`).
+        """
+        rows = self.meta["snr_db"].to_numpy() == snr_db
+        if channel_set == "all":
+            cols = list(self.X.columns)
+        elif channel_set in self.channels:
+            cols = [c for c in self.X.columns if c.split("__", 1)[0] == channel_set]
+        else:
+            raise ParameterError(f"benchmark channel set {channel_set!r} is not 'all' or one of {self.channels}")
+        meta = self.meta.loc[rows].reset_index(drop=True)
+        X = self.X.loc[rows, cols].reset_index(drop=True)
+        if self.with_conditions:
+            X = pd.concat([X, meta[list(CONDITION_COLUMNS)]], axis=1)
+        return meta, X
+
+
+def wide_table(long: pd.DataFrame, value_columns: Sequence[str], with_conditions: bool = False) -> WideTable:
+    """Pivot a long table (one row per window, channel, noise level) to one row per window.
+
+    Parameters
+    ----------
+    long : DataFrame
+        Columns :data:`META_COLUMNS`, ``channel`` and ``value_columns``, every window with the
+        same channels (one dataset variant: variants may differ in their sensor channels).
+    value_columns : sequence of str
+        Per-channel values to spread into ``<channel>__<value>`` columns.
+    with_conditions : bool
+        Append the operating condition to every block (see :meth:`WideTable.block`).
+
+    Returns
+    -------
+    WideTable
+    """
+    missing = [c for c in (*META_COLUMNS, "channel", *value_columns) if c not in long.columns]
+    if missing:
+        raise ParameterError(f"benchmark input lacks columns {missing}")
+    channels = tuple(pd.unique(long["channel"]))
+    indexed = long.set_index([*KEYS, "channel"])
+    if indexed.index.has_duplicates:
+        raise ParameterError("benchmark input has duplicate (snr_db, run_id, window_id, channel) rows")
+    wide = indexed[list(value_columns)].unstack("channel")
+    wide = wide.reindex(columns=pd.MultiIndex.from_product([list(value_columns), list(channels)]))
+    if wide.isna().to_numpy().any():
+        raise ParameterError("benchmark input: some window lacks a channel or holds NaN values")
+    wide.columns = [f"{ch}__{name}" for name, ch in wide.columns]
+    wide = wide[[f"{ch}__{name}" for ch in channels for name in value_columns]].sort_index()
+    meta = (long.groupby(list(KEYS), sort=True)[[c for c in META_COLUMNS if c not in KEYS]].first()
+            .loc[wide.index].reset_index())
+    keys_per_level = [g[["run_id", "window_id"]].to_numpy().tolist() for _, g in meta.groupby("snr_db", sort=True)]
+    if any(k != keys_per_level[0] for k in keys_per_level[1:]):
+        raise ParameterError("benchmark input: noise levels do not all hold the same (run, window) rows")
+    return WideTable(meta=meta, X=wide.reset_index(drop=True), channels=channels, with_conditions=with_conditions)
+
+
+def spectrum_long_table(windows: pd.DataFrame, n_orders: int) -> pd.DataFrame:
+    """Order spectra of every raw window, as a long table for :func:`wide_table`.
+
+    ``windows`` has :data:`META_COLUMNS`, ``channel``, ``fs_hz`` and ``samples`` (one array per
+    row); each spectrum is :func:`gearlib.signals.spectrum.order_spectrum`.
+    """
+    names = [f"order_{k}" for k in range(1, n_orders + 1)]
+    spectra = np.vstack([
+        order_spectrum(np.asarray(s), fs, v, n_orders)
+        for s, fs, v in zip(windows["samples"], windows["fs_hz"], windows["speed_rpm"])
+    ])
+    out = windows[[*META_COLUMNS, "channel"]].reset_index(drop=True)
+    return pd.concat([out, pd.DataFrame(spectra, columns=names)], axis=1)
+
+
+def resampled_long_table(windows: pd.DataFrame, n_samples: int | None = None) -> tuple[pd.DataFrame, list[str]]:
+    """Every raw window resampled to ``n_samples``, as a long table for :func:`wide_table`.
+
+    Windows hold a whole number of pinion revolutions, the same at every speed, so one length
+    is one number of samples per revolution: the windows in the angle domain. The resampling is
+    Fourier (``scipy.signal.resample``), exact for a window of whole revolutions of a
+    band-limited signal; shortening a window drops its orders above the new Nyquist order.
+
+    Parameters
+    ----------
+    windows : DataFrame
+        :data:`META_COLUMNS`, ``channel`` and ``samples`` (one array per row).
+    n_samples : int, optional
+        Samples of every window; default the shortest window's length (nothing is upsampled
+        then; the fastest speed keeps every sample).
+
+    Returns
+    -------
+    long : DataFrame
+        :data:`META_COLUMNS`, ``channel`` and ``s_0 .. s_<n_samples - 1>``.
+    names : list of str
+        The sample columns.
+    """
+    lengths = windows["samples"].map(len)
+    n = int(lengths.min()) if n_samples is None else int(n_samples)
+    names = [f"s_{k}" for k in range(n)]
+    samples = np.vstack([np.asarray(s, dtype=float) if len(s) == n else resample(np.asarray(s, dtype=float), n)
+                         for s in windows["samples"]])
+    out = windows[[*META_COLUMNS, "channel"]].reset_index(drop=True)
+    return pd.concat([out, pd.DataFrame(samples, columns=names)], axis=1), names

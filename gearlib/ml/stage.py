@@ -1,0 +1,175 @@
+"""The benchmark stage: every dataset variant's detection benchmark, the classifiers, the summary, the models.
+
+:func:`write_benchmark` is what ``gearlib benchmark`` and the workflow's benchmark rule run: it
+reads ``data/dataset/features.parquet`` (and ``windows.parquet`` for the spectrum and raw-window
+models), pivots each variant's tables (:mod:`gearlib.ml.inputs`), runs the detection benchmark
+(:mod:`gearlib.ml.detection`) on every variant and the classifiers (:mod:`gearlib.ml.classifiers`)
+on ``benchmark.classifier_variant``, and writes the tables, ``summary.md``
+(:mod:`gearlib.ml.summary`, :mod:`gearlib.ml.findings`) and the saved models
+(:mod:`gearlib.ml.persistence`).
+"""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+from typing import Sequence, TextIO
+
+import pandas as pd
+
+from gearlib.core.io import atomic_path, sha256, write_parquet
+from gearlib.core.parameters import ParameterError
+from gearlib.ml.classifiers import evaluate, plan
+from gearlib.ml.config import WINDOW_MODELS, BenchmarkConfig, DetectionConfig, classifier_variant_of
+from gearlib.ml.detection import (
+    DETECTOR_KEYS,
+    best_detectors,
+    detection_metrics,
+    evaluate_detection,
+    pod_curves,
+    pod_table,
+)
+from gearlib.ml.findings import findings_markdown
+from gearlib.ml.inputs import resampled_long_table, spectrum_long_table, wide_table
+from gearlib.ml.models import SPECTRUM_MODELS
+from gearlib.ml.persistence import models_readme, train_final_models
+from gearlib.ml.summary import summarize, summary_markdown
+from gearlib.signals.features import BASELINE_FEATURE_NAMES, FEATURE_NAMES
+
+
+def write_benchmark(features_path: str | Path, out_dir: str | Path, benchmark_config: dict,
+                    windows_path: str | Path | None = None, feature_names: Sequence[str] | None = None,
+                    n_jobs: int = 1, log: TextIO | None = None) -> dict[str, Path]:
+    """Run the whole benchmark and write its outputs under ``out_dir``.
+
+    The detection benchmark runs on every dataset variant (the ``variant`` column), each with
+    the baseline-relative features where the variant has them; the classifier experiments and
+    the saved models on ``benchmark.classifier_variant`` only (their cost is most of the stage).
+
+    Parameters
+    ----------
+    features_path : str or Path
+        ``data/dataset/features.parquet``.
+    out_dir : str or Path
+        Receives ``scores.parquet``, ``confusion.parquet``, ``summary.parquet``, ``summary.md``,
+        ``models/`` and the detection tables of :mod:`gearlib.ml.detection`: ``detections.parquet``
+        (score and alarms per detector and test window), ``detection_metrics.parquet``,
+        ``pod.parquet`` and ``pod_curves.parquet``.
+    benchmark_config : dict
+        The ``benchmark`` section of the config.
+    windows_path : str or Path, optional
+        ``data/dataset/windows.parquet``; needed if a spectrum model is configured.
+    feature_names : sequence of str, optional
+        Default :data:`gearlib.signals.features.FEATURE_NAMES`.
+    n_jobs : int
+        Parallel jobs; the results do not depend on it.
+    log : file, optional
+        Receives one line per stage with its wall time.
+
+    Returns
+    -------
+    dict
+        Output name -> path.
+    """
+    cfg = BenchmarkConfig.from_dict(benchmark_config)
+    if feature_names is None:
+        feature_names = FEATURE_NAMES
+    det_cfg = DetectionConfig.from_dict(cfg.detection, feature_names)
+
+    def note(msg: str, since: float) -> float:
+        if log is not None:
+            print(f"{msg} ({time.perf_counter() - since:.1f} s)", file=log, flush=True)
+        return time.perf_counter()
+
+    t = time.perf_counter()
+    dataset_sha = sha256(features_path)
+    long = pd.read_parquet(features_path)
+    variants = [str(v) for v in pd.unique(long["variant"])]
+    classifier_variant = classifier_variant_of(cfg, variants)
+    windows_sha, detections, inputs = None, [], {}
+    for variant in variants:
+        sub = long[long["variant"] == variant]
+        # the baseline-relative columns of a variant built with baselines (null in one without)
+        extra = [n for n in BASELINE_FEATURE_NAMES if n in sub.columns and sub[n].notna().all()]
+        features = wide_table(sub, list(feature_names), with_conditions=True)
+        det_features = wide_table(sub, [*feature_names, *extra], with_conditions=True) if extra else features
+        t = note(f"{variant}: features {len(features.meta)} rows x {features.X.shape[1]} columns "
+                 f"({det_features.X.shape[1]} with the baseline-relative ones)", t)
+        levels = features.levels()
+        classifiers = variant == classifier_variant
+        spectrum_levels = set(map(float, levels)) if set(det_cfg.supervised) & set(SPECTRUM_MODELS) else set()
+        if classifiers:
+            spectrum_levels |= {lv for u in plan(cfg, levels, features.channels) if u.model in SPECTRUM_MODELS
+                                for lv in (u.train_snr_db, *u.test_snr_db)}
+            if set(cfg.save_models.get("models", ())) & set(SPECTRUM_MODELS):
+                spectrum_levels.add(float(levels.max()))
+        spectrum_levels = sorted(spectrum_levels)
+        raw_levels = sorted(map(float, levels)) if set(det_cfg.supervised) & set(WINDOW_MODELS) else []
+        spectra, raw = None, None
+        if spectrum_levels or raw_levels:
+            if windows_path is None:
+                raise ParameterError("benchmark: a spectrum or raw-window model is configured but no windows file "
+                                     "was given")
+            windows_sha = windows_sha or sha256(windows_path)
+            windows = pd.read_parquet(windows_path, filters=[("variant", "==", variant),
+                                                             ("snr_db", "in", sorted({*spectrum_levels, *raw_levels}))])
+            if spectrum_levels:
+                spectra = wide_table(spectrum_long_table(windows[windows["snr_db"].isin(spectrum_levels)],
+                                                         cfg.spectrum_orders),
+                                     [f"order_{k}" for k in range(1, cfg.spectrum_orders + 1)])
+                t = note(f"{variant}: spectra {len(spectra.meta)} rows x {spectra.X.shape[1]} columns", t)
+            if raw_levels:
+                raw = wide_table(*resampled_long_table(windows))
+                t = note(f"{variant}: resampled windows {len(raw.meta)} rows x {raw.X.shape[1]} columns", t)
+            del windows
+        detections.append(evaluate_detection(det_cfg, cfg, det_features, spectra, n_jobs=n_jobs, log=log,
+                                             windows=raw, variant=variant))
+        t = note(f"{variant}: detection", t)
+        if classifiers:
+            inputs = {"features": features, "spectra": spectra}
+    detections = pd.concat(detections, ignore_index=True)
+    features, spectra = inputs["features"], inputs["spectra"]
+    alphas = det_cfg.false_alarm_rates
+    det_metrics = detection_metrics(detections, alphas)
+    pods = pod_table(detections, alphas, det_cfg.pod_link, det_cfg.pod_scale)
+    chosen = pd.concat([best_detectors(det_metrics, a) for a in alphas])
+    reference = det_metrics[(det_metrics["detector"] == det_cfg.reference[0])
+                            & (det_metrics["channel_set"] == det_cfg.reference[1])]
+    curves = pod_curves(detections, pods, pd.concat([chosen, reference]))
+    t = note(f"detection: {detections.groupby(DETECTOR_KEYS).ngroups} detectors x levels", t)
+    scores, confusion = evaluate(cfg, features, spectra, n_jobs=n_jobs, log=log)
+    scores.insert(0, "variant", classifier_variant)
+    confusion.insert(0, "variant", classifier_variant)
+    t = note(f"evaluate ({classifier_variant}): {len(scores)} score rows", t)
+    summary = summarize(scores)
+    out_dir = Path(out_dir)
+    provenance = {"dataset_sha256": dataset_sha, "windows_sha256": windows_sha, "benchmark_config": benchmark_config}
+    depth_units = {"crack_depth_mm": "mm", "snr_db": "dB", "speed_rpm": "rpm", "input_torque_Nm": "N m"}
+    paths = {
+        "detections": write_parquet(detections, out_dir / "detections.parquet", provenance, units=depth_units),
+        "detection_metrics": write_parquet(det_metrics, out_dir / "detection_metrics.parquet", provenance,
+                                           units={"snr_db": "dB"}),
+        "pod": write_parquet(pods, out_dir / "pod.parquet", provenance,
+                             units={"snr_db": "dB", "a90_mm": "mm", "a90_95_mm": "mm", "bracket_low_mm": "mm",
+                                    "bracket_high_mm": "mm"}),
+        "pod_curves": write_parquet(curves, out_dir / "pod_curves.parquet", provenance,
+                                    units={"snr_db": "dB", "depth_mm": "mm", "depth_95_mm": "mm"}),
+        "scores": write_parquet(scores, out_dir / "scores.parquet", provenance,
+                                units={"mae_mm": "mm", "fit_time_s": "s", "predict_time_s": "s",
+                                       "snr_db": "dB", "train_snr_db": "dB"}),
+        "confusion": write_parquet(confusion, out_dir / "confusion.parquet", provenance,
+                                   units={"snr_db": "dB", "train_snr_db": "dB"}),
+        "summary": write_parquet(summary, out_dir / "summary.parquet", provenance,
+                                 units={"mae_mm_mean": "mm", "mae_mm_std": "mm", "snr_db": "dB",
+                                        "train_snr_db": "dB", "total_fit_time_s": "s",
+                                        "total_predict_time_s": "s"}),
+    }
+    with atomic_path(out_dir / "summary.md") as tmp:
+        tmp.write_text(summary_markdown(summary, dataset_sha, findings_markdown(det_metrics, pods, det_cfg),
+                                        classifier_variant))
+    paths["summary_md"] = out_dir / "summary.md"
+    saved = train_final_models(cfg, features, spectra, out_dir / "models", dataset_sha, windows_sha, n_jobs=n_jobs)
+    (out_dir / "models" / "README.md").write_text(models_readme())
+    note(f"models: {len(saved)} saved", t)
+    paths["models"] = out_dir / "models"
+    return paths
