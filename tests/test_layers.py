@@ -11,8 +11,6 @@ import subprocess
 import sys
 from pathlib import Path
 
-import pytest
-
 ROOT = Path(__file__).resolve().parents[1]
 PACKAGE = ROOT / "gearlib"
 # the command line's lazy subcommands: `gearlib --help` must not pay for numba, scipy or gmsh

@@ -18,7 +18,8 @@ from gearlib.core.io import atomic_path, read_metadata, sha256
 from gearlib.data.card import dataset_card
 from gearlib.data.descriptors import card_front_matter, croissant, datapackage
 from gearlib.data.schema import TABLES
-from gearlib.ml.detection import DetectionConfig, detection_markdown
+from gearlib.ml.config import DetectionConfig
+from gearlib.ml.findings import detection_markdown
 from gearlib.signals.features import FEATURE_NAMES
 
 
@@ -27,7 +28,7 @@ def benchmark_findings(features_path: str | Path, detection_metrics_path: str | 
     """The card's section on what the benchmark of these tables found.
 
     The detection-capability tables of the benchmark's ``summary.md``
-    (:func:`gearlib.ml.detection.detection_markdown`), one heading level down.
+    (:func:`gearlib.ml.findings.detection_markdown`), one heading level down.
 
     Raises
     ------
