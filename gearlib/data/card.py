@@ -67,7 +67,7 @@ def dataset_card(features: pd.DataFrame, windows: pd.DataFrame, runs: pd.DataFra
     shaft_rows = [(f"`{f}`", config["pinion_shaft"][f], config["gear_shaft"][f]) for f in config["pinion_shaft"]]
     run_columns = ", ".join(f"`{c}`" + (f" [{u}]" if (u := run_units(runs).get(c)) else "") for c in runs.columns)
     # the baseline records' section, in a dataset built with them
-    on = [v for v in variants if variants[v]["baseline"]["enabled"]]
+    on = [v for v in variants if variants[v].get("baseline", {}).get("enabled", True)]
     changes = [n for n in BASELINE_FEATURE_UNITS if n.startswith("delta_")]
     return render(
         "dataset_card.md.j2",
@@ -91,7 +91,7 @@ def dataset_card(features: pd.DataFrame, windows: pd.DataFrame, runs: pd.DataFra
         disk_rows=[(i + 1, m, j) for i, (m, j) in enumerate(zip(config["disks"]["mass_kg"],
                                                                  config["disks"]["inertia_kg_m2"]))],
         shaft_rows=shaft_rows,
-        variant_rows=[(f"`{name}`", sections["purpose"], errors_description(sections["errors"]))
+        variant_rows=[(f"`{name}`", sections.get("purpose", ""), errors_description(sections["errors"]))
                       for name, sections in variants.items()],
         window_lengths=", ".join(f"{speed:g} rpm: {n} samples" for speed, n in lengths.items()),
         sensor_paths={name: describe(sensor_config(sections)) for name, sections in variants.items()},
