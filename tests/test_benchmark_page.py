@@ -3,10 +3,14 @@ best detectors and the reference, and measures the leak of the random-window spl
 
 from __future__ import annotations
 
+import html
+
 import pandas as pd
 import pytest
 
+from gearlib.ml import findings
 from gearlib.report.benchmark_page import BENCHMARK_FIGURES, BENCHMARK_TABLES, benchmark_report, write_benchmark_report
+from gearlib.report.html import plain_text
 from report_helpers import check_page, synthetic_confusion, synthetic_detection, synthetic_scores, write_tiny_inputs
 
 
@@ -68,3 +72,13 @@ def test_benchmark_page_leads_with_the_pod_figure_then_the_a90_table():
     # nothing but the section heading before the figure
     body = page[page.index("</h1>") + len("</h1>"):at["fig-pod"]]
     assert body.strip() == '<h2>Detection capability</h2>\n<figure'
+
+
+def test_the_page_and_summary_md_say_how_detectors_are_scored_in_the_same_words():
+    page = benchmark_report(synthetic_scores(), pd.DataFrame({"task": ["x"], "mean": [0.5]}),
+                            synthetic_confusion(), synthetic_detection()).render()
+    summary = findings.detection_markdown(synthetic_detection()["metrics"], synthetic_detection()["pods"], 0.01,
+                                          ("fm4", "dte"))
+    for markdown in (findings.method_paragraph(), findings.selection_sentence()):
+        assert markdown in summary
+        assert html.escape(plain_text(markdown)) in page

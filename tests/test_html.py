@@ -8,7 +8,7 @@ import pandas as pd
 
 from gearlib import __version__
 from gearlib.report.dataset_page import DATASET_FIGURES, dataset_report
-from gearlib.report.html import HtmlReport, format_cell
+from gearlib.report.html import HtmlReport, format_cell, plain_text
 from report_helpers import synthetic_features
 
 
@@ -54,3 +54,8 @@ def test_format_cell():
     assert format_cell(np.float32(2.5e-7), 6) == "2.5e-07"
     assert format_cell(float("nan")) == "nan"
     assert format_cell(7) == "7" and format_cell("x") == "x"
+
+
+def test_plain_text_drops_markdown_marks_but_not_a_starred_name():
+    md = "The *training* runs of `dte`:\n- NA4*, NB4* and T²\n- one more"
+    assert plain_text(md) == "The training runs of dte: NA4*, NB4* and T² one more"

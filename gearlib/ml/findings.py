@@ -107,6 +107,16 @@ def variants_sentence(metrics: pd.DataFrame, pods: pd.DataFrame, alpha: float) -
     return "\n".join(lines)
 
 
+def method_paragraph() -> str:
+    """How the detectors are built and scored (Markdown, one paragraph): the findings' first paragraph."""
+    return render("detection_method.md.j2")
+
+
+def selection_sentence() -> str:
+    """The caveat that the best detector is chosen on the folds it is scored on (Markdown)."""
+    return render("detection_selection.md.j2")
+
+
 def detection_markdown(metrics: pd.DataFrame, pods: pd.DataFrame, alpha: float,
                        reference: tuple[str, str], level: int = 2) -> str:
     """The detection-capability section of ``summary.md`` (and of the dataset card), from

@@ -20,7 +20,7 @@ from gearlib.ml import detection, findings
 from gearlib.ml.config import PRIMARY_METRIC, TIME_COLUMNS
 from gearlib.report.figures.benchmark import (confusion_figure, leakage_figure, noise_figure, pod_figure,
                                               roc_figure, scores_figure)
-from gearlib.report.html import HtmlReport
+from gearlib.report.html import HtmlReport, plain_text
 
 #: Figure names of the page, in page order (also the PNG file names, ``<name>.png``).
 BENCHMARK_FIGURES = ("pod", "roc", "scores", "noise_robustness", "confusion", "leakage")
@@ -122,21 +122,9 @@ def detection_section(rep: HtmlReport, detections: pd.DataFrame, metrics: pd.Dat
               f"target false-alarm rate of {alpha:.0%} (a90 and a90/95 [mm], balanced accuracy, ROC AUC).")
     sentence = findings.variants_sentence(metrics, pods, alpha)
     if sentence:
-        rep.paragraph(sentence.replace("\n- ", " ").replace("\n", " ").replace("`", ""))
-    rep.paragraph(
-        "Every detector alarms when its score exceeds a threshold set for a target false-alarm rate on "
-        "out-of-fold scores of the healthy training runs only; the test runs never set a threshold. Folds "
-        "by run (group_by_run) or by specimen (leave_one_specimen_out: one gear pair, its whole crack growth "
-        "history, held out, as a new gearbox). The standard features describe each window alone; the "
-        "specimen_baseline set adds its change from the specimen's own healthy baseline record (NA4*, NB4*, "
-        "residual and difference signals of TSA minus the baseline's TSA, each indicator's change). "
-        "healthy_only detectors (condition-indicator thresholds, Mahalanobis / Hotelling T², one-class "
-        "models) see healthy training runs only; group_by_run detectors are classifiers trained on healthy "
-        "and cracked runs. a90 is the crack depth detected with probability 0.9 (MIL-HDBK-1823A hit/miss "
-        "model fitted by maximum likelihood), a90/95 its one-sided 95 % likelihood-ratio upper bound; "
-        "neither is extrapolated beyond the tested depths. The best detector is chosen on the same test "
-        "folds it is scored on (optimistic by the selection); the reference, "
-        f"{reference[0]} of {reference[1]}, is fixed in advance.")
+        rep.paragraph(plain_text(sentence))
+    rep.paragraph(plain_text(findings.method_paragraph() + " " + findings.selection_sentence())
+                  + f" The reference is {reference[0]} of {reference[1]}.")
     rep.table("detection_best", findings.capability_table(metrics, pods, chosen),
               f"Per variant, the best detector per folds, feature set and noise level, and the reference, at a "
               f"target false-alarm rate of {alpha:.0%}: balanced accuracy, realised false-alarm and detection "

@@ -12,6 +12,7 @@ from __future__ import annotations
 import base64
 import html
 import math
+import re
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -24,6 +25,13 @@ from gearlib import __version__
 from gearlib.core.io import atomic_path
 from gearlib.core import templates
 from gearlib.report.figures.common import figure_png
+
+
+def plain_text(markdown: str) -> str:
+    """The words of a Markdown paragraph or list as one line of plain text: list items run on,
+    code marks and ``*emphasis*`` marks dropped (a ``*`` inside a name such as NA4* stays)."""
+    text = markdown.replace("\n- ", " ").replace("\n", " ").replace("`", "")
+    return re.sub(r"(?<![\w*])\*(\w[^*]*?)\*(?![\w*])", r"\1", text)
 
 
 def format_cell(value: Any, digits: int = 4) -> str:
