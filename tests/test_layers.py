@@ -56,3 +56,8 @@ def test_gearlib_imports_sit_at_the_top_of_their_modules():
     found = [hit for path in sorted(PACKAGE.rglob("*.py")) if path not in LAZY_IMPORTS_ALLOWED
              for hit in _local_gearlib_imports(path)]
     assert found == []
+
+
+def test_no_module_is_over_500_lines():
+    long = {str(p.relative_to(ROOT)): n for p in PACKAGE.rglob("*.py") if (n := len(p.read_text().splitlines())) > 500}
+    assert long == {}

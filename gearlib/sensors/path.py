@@ -179,7 +179,7 @@ def describe(sensor: SensorPath) -> str:
                           for r in sensor.housing.resonances)
         stations = ", ".join(str(b) for b in sensor.housing.bearings)
         parts.append(f"`acc_housing`: the forces of the bearings at stations {stations} through the housing "
-                     f"resonances {modes} (gearlib.signals.housing)")
+                     f"resonances {modes} (gearlib.sensors.housing)")
     if sensor.adc:
         ranges = ", ".join(f"`{c}` ±{v:g}" for c, v in sensor.adc.full_scale.items())
         parts.append(f"a {sensor.adc.bits}-bit converter quantises {ranges} (channel units) after the noise "
