@@ -5,16 +5,18 @@ task, the non-deterministic time columns, the detector families, their training 
 folds and feature sets), the experiments of the classifier benchmark (:class:`Experiment`,
 :class:`BenchmarkConfig`) and the detection benchmark's settings (:class:`DetectionConfig`).
 Task and model names are those of :mod:`gearlib.ml.models`, which builds the models; the
-hyperparameter grids are checked against the pipelines it builds.
+hyperparameter grids are checked against the pipelines it builds. The settings' defaults are
+``config/config.yaml``'s ``benchmark`` section, their one place: a partial section is laid over it
+(:meth:`BenchmarkConfig.from_dict`, :meth:`DetectionConfig.from_dict`).
 """
 
 from __future__ import annotations
 
 import importlib.util
-from dataclasses import dataclass, field
-from typing import Sequence
+from dataclasses import dataclass
+from typing import Any, Sequence
 
-from gearlib.core.parameters import ParameterError
+from gearlib.core.parameters import ParameterError, load_config
 from gearlib.ml import pod
 from gearlib.ml.models import MODELS, ONE_CLASS, TASKS, build_model
 from gearlib.ml.protocols import PROTOCOLS
@@ -44,6 +46,19 @@ FEATURE_SETS = ("standard", "specimen_baseline")
 detectors on the baseline-relative indicators (``baseline_indicators``, of
 :data:`gearlib.signals.features.BASELINE_FEATURE_NAMES`) in place of ``indicators``, the classifiers on
 the window's features and the baseline-relative ones."""
+SETTINGS = ("seed", "outer_folds", "inner_folds", "spectrum_orders")
+"""The ``benchmark`` keys a section that omits them takes from ``config/config.yaml``. The other
+keys say what runs, and a section that omits them runs none of it: no experiments (refused), no
+grids (no search), no saved models, no ``classifier_variant`` (a dataset of one variant only)."""
+EXPERIMENT_DEFAULTS = {"channel_sets": ("all",), "noise_levels": "clean"}
+"""The keys an experiment given by a Python caller may omit: every channel, at the clean level.
+``config/config.yaml`` has no default experiment (the schema requires both keys in each of its
+experiments, and a list replaces the default's whole), so these are no repeat of its values."""
+
+
+def default_section() -> dict[str, Any]:
+    """The ``benchmark`` section of the default configuration (``config/config.yaml``)."""
+    return load_config()["benchmark"]
 
 
 # ---------------------------------------------------------------------------------------------
@@ -64,30 +79,34 @@ class Experiment:
     tasks: tuple[str, ...]
     models: tuple[str, ...]
     protocols: tuple[str, ...]
-    channel_sets: tuple[str, ...] = ("all",)
-    noise_levels: str = "clean"
+    channel_sets: tuple[str, ...]
+    noise_levels: str
 
 
 @dataclass(frozen=True)
 class BenchmarkConfig:
     """The ``benchmark`` section of the config (see ``config/config.yaml`` for each key)."""
 
-    seed: int = 0
-    outer_folds: int = 5
-    inner_folds: int = 3
-    spectrum_orders: int = 80
-    grids: dict = field(default_factory=dict)
-    experiments: tuple[Experiment, ...] = ()
-    save_models: dict = field(default_factory=dict)
-    detection: dict = field(default_factory=dict)
+    seed: int
+    outer_folds: int
+    inner_folds: int
+    spectrum_orders: int
+    grids: dict
+    experiments: tuple[Experiment, ...]
+    save_models: dict
+    detection: dict
     """The ``detection`` subsection, validated by :class:`DetectionConfig`."""
-    classifier_variant: str = ""
+    classifier_variant: str
     """The dataset variant the classifier experiments and saved models use (:func:`classifier_variant_of`)."""
 
     @classmethod
     def from_dict(cls, section: dict) -> "BenchmarkConfig":
-        """Validate the ``benchmark`` config section and build the config."""
-        section = dict(section)
+        """Validate the ``benchmark`` config section and build the config.
+
+        The :data:`SETTINGS` the section omits are those of :func:`default_section`; its
+        ``detection`` subsection is laid over the default's by :meth:`DetectionConfig.from_dict`.
+        """
+        section = {**{k: v for k, v in default_section().items() if k in SETTINGS}, **section}
         experiments = []
         for raw in section.pop("experiments", []):
             raw = dict(raw)
@@ -99,8 +118,8 @@ class BenchmarkConfig:
                 tasks=tuple(raw.pop("tasks")),
                 models=tuple(raw.pop("models")),
                 protocols=tuple(raw.pop("protocols")),
-                channel_sets=tuple(raw.pop("channel_sets", ("all",))),
-                noise_levels=str(raw.pop("noise_levels", "clean")),
+                channel_sets=tuple(raw.pop("channel_sets", EXPERIMENT_DEFAULTS["channel_sets"])),
+                noise_levels=str(raw.pop("noise_levels", EXPERIMENT_DEFAULTS["noise_levels"])),
             )
             if raw:
                 raise ParameterError(f"benchmark experiment {exp.name!r}: unknown keys {sorted(raw)}")
@@ -112,10 +131,10 @@ class BenchmarkConfig:
                                      f"got {exp.noise_levels!r}")
             experiments.append(exp)
         cfg = cls(
-            seed=int(section.pop("seed", 0)),
-            outer_folds=int(section.pop("outer_folds", 5)),
-            inner_folds=int(section.pop("inner_folds", 3)),
-            spectrum_orders=int(section.pop("spectrum_orders", 80)),
+            seed=int(section.pop("seed")),
+            outer_folds=int(section.pop("outer_folds")),
+            inner_folds=int(section.pop("inner_folds")),
+            spectrum_orders=int(section.pop("spectrum_orders")),
             grids=dict(section.pop("grids", {})),
             experiments=tuple(experiments),
             save_models=dict(section.pop("save_models", {})),
@@ -172,30 +191,34 @@ def _check_names(what: str, names: Sequence[str], allowed: Sequence[str]) -> Non
 class DetectionConfig:
     """The ``benchmark.detection`` section of the config (see ``config/config.yaml``)."""
 
-    false_alarm_rates: tuple[float, ...] = (0.01, 0.05)
-    indicators: tuple[str, ...] = ("fm4", "na4", "nb4", "m6a", "m8a", "er", "kurtosis", "ser")
-    one_class: tuple[str, ...] = ONE_CLASS
-    one_class_channel_sets: tuple[str, ...] = ("all", "dte")
-    supervised: tuple[str, ...] = ("linear", "spectrum_linear")
-    baselines: tuple[str, ...] = BASELINES
-    pod_link: str = "logit"
-    pod_scale: str = "log"
-    reference: tuple[str, str] = ("fm4", "dte")
-    minirocket_kernels: int = 10000
-    folds: tuple[str, ...] = ("leave_one_specimen_out",)
-    feature_sets: tuple[str, ...] = FEATURE_SETS
-    baseline_indicators: tuple[str, ...] = ("na4_star", "nb4_star", "residual_bl_kurtosis", "difference_bl_kurtosis",
-                                            "residual_bl_energy", "difference_bl_energy", "delta_fm4", "delta_ser")
-    baselines_with_specimen: tuple[str, ...] = ("global",)
+    false_alarm_rates: tuple[float, ...]
+    indicators: tuple[str, ...]
+    one_class: tuple[str, ...]
+    one_class_channel_sets: tuple[str, ...]
+    supervised: tuple[str, ...]
+    baselines: tuple[str, ...]
+    pod_link: str
+    pod_scale: str
+    reference: tuple[str, str]
+    minirocket_kernels: int
+    folds: tuple[str, ...]
+    feature_sets: tuple[str, ...]
+    baseline_indicators: tuple[str, ...]
+    baselines_with_specimen: tuple[str, ...]
 
     @classmethod
     def from_dict(cls, section: dict | None, feature_names: Sequence[str]) -> "DetectionConfig":
-        """Validate the section (``None``: every default) against the dataset's feature names."""
+        """Validate the section against the dataset's feature names.
+
+        The keys it omits (``None``: every key) are those of the default configuration's
+        ``benchmark.detection`` (:func:`default_section`).
+        """
         section = dict(section or {})
         known = {f for f in cls.__dataclass_fields__}
         bad = sorted(set(section) - known)
         if bad:
             raise ParameterError(f"benchmark.detection: unknown keys {bad}; allowed {sorted(known)}")
+        section = {**default_section()["detection"], **section}
         cfg = cls(**{k: (tuple(v) if isinstance(v, list) else v) for k, v in section.items()})
         for what, names, allowed in (("indicators", cfg.indicators, tuple(feature_names)),
                                      ("one_class", cfg.one_class, ONE_CLASS),
