@@ -15,11 +15,12 @@ from typing import Any
 import pandas as pd
 
 from gearlib.core.io import atomic_path, read_metadata, sha256
+from gearlib.core.templates import render
 from gearlib.data.card import dataset_card
 from gearlib.data.descriptors import card_front_matter, croissant, datapackage
 from gearlib.data.schema import TABLES
 from gearlib.ml.config import DetectionConfig
-from gearlib.ml.findings import detection_markdown
+from gearlib.ml.findings import findings_markdown
 from gearlib.signals.features import FEATURE_NAMES
 
 
@@ -28,7 +29,8 @@ def benchmark_findings(features_path: str | Path, detection_metrics_path: str | 
     """The card's section on what the benchmark of these tables found.
 
     The detection-capability tables of the benchmark's ``summary.md``
-    (:func:`gearlib.ml.findings.detection_markdown`), one heading level down.
+    (:func:`gearlib.ml.findings.findings_markdown`), one heading level down, after the words of
+    ``gearlib/templates/benchmark_findings.md.j2``.
 
     Raises
     ------
@@ -42,20 +44,9 @@ def benchmark_findings(features_path: str | Path, detection_metrics_path: str | 
         if recorded != digest:
             raise ValueError(f"{path} is the benchmark of features.parquet sha256 {recorded}, not of "
                              f"{features_path} ({digest}): rerun the benchmark")
-    det = DetectionConfig.from_dict(benchmark["detection"], FEATURE_NAMES)
-    section = detection_markdown(pd.read_parquet(detection_metrics_path), pd.read_parquet(pod_path),
-                                 min(det.false_alarm_rates), det.reference, level=3)
-    return "\n".join([
-        "## What the benchmark found",
-        "",
-        f"gearlib's benchmark (`gearlib.ml.detection`, settings under `benchmark` in the configuration "
-        f"below: {benchmark['outer_folds']} outer folds by run, seed {benchmark['seed']}) "
-        "on exactly these tables; every classifier score is in `data/benchmark/summary.md` and "
-        "`reports/benchmark.html` of the run that made them.",
-        "",
-        section.rstrip(),
-        "",
-    ])
+    section = findings_markdown(pd.read_parquet(detection_metrics_path), pd.read_parquet(pod_path),
+                                DetectionConfig.from_dict(benchmark["detection"], FEATURE_NAMES), level=3)
+    return render("benchmark_findings.md.j2", benchmark=benchmark, section=section.rstrip())
 
 
 def write_card(out_dir: str | Path, config: dict[str, Any], detection_metrics_path: str | Path,
