@@ -3,8 +3,8 @@
 :func:`detection_markdown` renders ``gearlib/templates/detection_findings.md.j2``: the section of
 the benchmark's ``summary.md`` and, one heading level down, of the dataset card;
 :func:`findings_markdown` gives it for the benchmark's settings. The HTML benchmark page shows
-the same tables (:func:`headline_table`, :func:`capability_table`) and sentence
-(:func:`variants_sentence`).
+the same tables (:func:`headline_table`, :func:`capability_table`), sentence
+(:func:`variants_sentence`) and method paragraph (:func:`method_paragraph`, :func:`selection_sentence`).
 """
 
 from __future__ import annotations
