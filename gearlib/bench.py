@@ -152,7 +152,7 @@ def run_benchmark(span_s: float = 0.01, fs_hz: float = 20000.0, repeats: int = 5
             f"speedup_vs_{key}_wall": wall / rk4_wall,
         })
     _, sim_wall, _ = _best_time(lambda: simulate(system, stiffness, torque, speed, 1.0, fs_hz, 0.0,
-                                                      step_safety=config["simulation"]["step_safety"]), 3)
+                                                 step_safety=config["simulation"]["step_safety"]), 3)
     result["simulate_1s_s"] = sim_wall
     result["compile_s"] = _compile_seconds()
     result["peak_rss_mb"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
@@ -236,7 +236,7 @@ elif stage == "simulate":
     for run, path in zip(job["runs"], job["signals"]):
         signals, metadata = gearlib.dynamics.variation.simulate_specimen(config, table, *run)
         gearlib.core.io.write_parquet(signals, path, metadata=metadata,
-                                 units={c: channel_unit(c) for c in signals.columns})
+                                      units={c: channel_unit(c) for c in signals.columns})
 else:
     for paths in zip(job["signals"], job["features"], job["windows"]):
         gearlib.data.runs.write_run_tables(*paths, config)
