@@ -81,6 +81,31 @@ def test_variant_config_lays_the_variant_sections_over_the_config(tmp_path):
         variant_config(config, "named", tmp_path)
 
 
+def test_a_variant_extends_another_with_only_what_differs(tmp_path):
+    config = load_config()
+    (tmp_path / "rough.yaml").write_text(ROUGH + "gear_pair:\n  backlash_m: 2.0e-6\n")
+    (tmp_path / "rougher.yaml").write_text("extends: rough\nerrors: {tooth_error_std_m: 3.0e-6}\n")
+    (tmp_path / "roughest.yaml").write_text("extends: rougher\ngear_pair: {teeth_pinion: 37}\n")
+    rough, roughest = variant_config(config, "rough", tmp_path), variant_config(config, "roughest", tmp_path)
+    assert roughest["variant"] == "roughest" and "extends" not in roughest
+    assert roughest["errors"] == {"model": "ideal", "tooth_error_std_m": 3e-6}  # mappings merge down the chain
+    assert roughest["gear_pair"]["backlash_m"] == 2e-6 and roughest["gear_pair"]["teeth_pinion"] == 37
+    assert {k: v for k, v in roughest.items() if k not in ("variant", "errors", "gear_pair")} == \
+        {k: v for k, v in rough.items() if k not in ("variant", "errors", "gear_pair")}
+    (tmp_path / "orphan.yaml").write_text("extends: smooth\n")
+    with pytest.raises(ParameterError, match=r"variant 'orphan': extends = 'smooth' is not one of the variants"):
+        variant_config(config, "orphan", tmp_path)
+    (tmp_path / "a.yaml").write_text("extends: b\n")
+    (tmp_path / "b.yaml").write_text("extends: a\n")
+    with pytest.raises(ParameterError, match="variant 'a' extends itself: a -> b -> a"):
+        variant_config(config, "a", tmp_path)
+    # the shipped crack-model variants are their base's gears with another crack model
+    for name in ("idealised_fem_mu0", "idealised_fem_stuck", "realistic_fem_mu0", "realistic_fem_stuck"):
+        merged, base = variant_config(config, name), variant_config(config, name.split("_")[0])
+        differ = {k for k in set(merged) | set(base) if merged.get(k) != base.get(k)}
+        assert {"variant", "purpose", "stiffness"} <= differ <= {"variant", "purpose", "stiffness", "fem"}, name
+
+
 def test_missing_config_file_is_a_clear_error(tmp_path):
     with pytest.raises(ParameterError, match="does not exist"):
         load_config(tmp_path / "nope.yaml")

@@ -1,18 +1,10 @@
 # The idealised gears with the finite-element crack model (gearlib.physics.fem) instead of the potential
-# energy method, crack faces frictionless: the crack model is an unmeasured
-# assumption, and detection stated over PEM and both FE faces is its band (README: the crack model).
+# energy method, crack faces frictionless: the crack model is an unmeasured assumption, and detection stated
+# over PEM and both FE faces is its band (README: the crack model).
+extends: idealised                 # everything else is config/variants/idealised.yaml
 purpose: >-
   the idealised dataset under the finite-element crack, frictionless crack faces: with the other crack models,
   how much a detection figure depends on the crack model, which no measurement here fixes
-errors:
-  model: ideal                     # as the idealised variant
-  tooth_error_std_m: 1.0e-8
-sensor:
-  tachometer: false
-  housing: null
-  adc: null
-baseline:
-  enabled: true
 stiffness:
   method: fem
 fem:
