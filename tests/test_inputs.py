@@ -18,26 +18,26 @@ FS_HZ = 4000.0
 
 
 def synthetic(depths=(0.0, 0.5, 1.1), torques=(20.0, 60.0), speeds=(1000.0, 1500.0), specimens=3,
-              windows=3, snrs=(30.0, 10.0), effect=2.0, seed=0, raw=False):
+              windows=3, snrs=(30.0, 10.0), effect=2.0, seed=0, raw=False, effect_channel=0, variant="realistic"):
     """A long features table (and raw windows) like data/dataset's, with a known structure.
 
     Each run gets a random offset per (channel, feature) of std 1 (its "fingerprint": specimen
-    scatter), each window a jitter of std 0.2, and the first channel's features shift by
-    ``effect * q``. Raw windows carry a mesh-order (36) sine modulated at order 1 with depth q.
+    scatter), each window a jitter of std 0.2, and the features of channel ``effect_channel`` (the
+    first by default) shift by ``effect * q``; the draws do not depend on the effect. Raw windows carry a mesh-order (36) sine modulated at order 1 with depth q.
     """
     rng = np.random.default_rng(seed)
     rows, wrows = [], []
     for q, T, n, r in itertools.product(depths, torques, speeds, range(specimens)):
         run = f"q{q}-T{T}-n{n}-r{r}"
         fingerprint = rng.normal(0.0, 1.0, (len(CHANNELS), len(FEATURES)))
-        shift = effect * q * (np.arange(len(CHANNELS)) == 0)[:, None]
+        shift = effect * q * (np.arange(len(CHANNELS)) == effect_channel)[:, None]
         for w in range(windows):
             jitter = rng.normal(0.0, 0.2, (len(CHANNELS), len(FEATURES)))
             for snr in snrs:
                 noise = rng.normal(0.0, 10 ** (-snr / 20), jitter.shape)
                 values = fingerprint + jitter + noise + shift
                 for c, ch in enumerate(CHANNELS):
-                    keys = dict(run_id=run, window_id=w, variant="realistic", crack_depth_mm=q, input_torque_Nm=T,
+                    keys = dict(run_id=run, window_id=w, variant=variant, crack_depth_mm=q, input_torque_Nm=T,
                                 speed_rpm=n, specimen=r, noise_level=snr_label(snr), channel=ch, label=int(q > 0))
                     feats = {f: (np.exp(v) if f in POSITIVE else v) for f, v in zip(FEATURES, values[c])}
                     rows.append({**keys, **feats})

@@ -145,6 +145,17 @@ def jobs(cfg: DetectionConfig, levels: Sequence[str], channels: Sequence[str],
     return out
 
 
+def table_feature_sets(cfg: DetectionConfig, features: WideTable, variant: str = "") -> list[str]:
+    """The configured feature sets that ``features`` holds: ``specimen_baseline`` only where it has
+    baseline-relative columns (a variant built with ``baseline.enabled``)."""
+    has_baseline = any(c.rsplit("__", 1)[-1] in BASELINE_FEATURE_NAMES for c in features.X.columns)
+    feature_sets = [f for f in cfg.feature_sets if f == "standard" or has_baseline]
+    if not feature_sets:
+        raise ParameterError("detection: benchmark.detection.feature_sets lists only specimen_baseline, and the "
+                             f"table{' of variant ' + variant if variant else ''} has no baseline-relative features")
+    return feature_sets
+
+
 def _feature_columns(columns: Sequence[str], channel_set: str, indicators: Sequence[str]) -> list[str]:
     return [c for c in columns if "__" in c and c.rsplit("__", 1)[1] in indicators
             and (channel_set == "all" or c.split("__", 1)[0] == channel_set)]
@@ -317,12 +328,7 @@ def evaluate_detection(cfg: DetectionConfig, bench: BenchmarkConfig, features: W
     columns (a variant built with ``baseline.enabled``), else only ``standard``.
     """
     levels = features.levels()
-    has_baseline = any(c.rsplit("__", 1)[-1] in BASELINE_FEATURE_NAMES for c in features.X.columns)
-    feature_sets = [f for f in cfg.feature_sets if f == "standard" or has_baseline]
-    if not feature_sets:
-        raise ParameterError("detection: benchmark.detection.feature_sets lists only specimen_baseline, and the "
-                             f"table{' of variant ' + variant if variant else ''} has no baseline-relative features")
-    todo = jobs(cfg, levels, features.channels, feature_sets, variant)
+    todo = jobs(cfg, levels, features.channels, table_feature_sets(cfg, features, variant), variant)
     inputs = {}
     for source, kind, models in ((features, "features", ()), (spectra, "spectra", SPECTRUM_MODELS),
                                  (windows, "windows", WINDOW_MODELS)):

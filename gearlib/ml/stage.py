@@ -23,7 +23,8 @@ from gearlib.core.parameters import ParameterError
 from gearlib.ml.averaging import (A90_TARGETS_MM, AVERAGING_KEYS, a90_by_revolutions, averaging_config,
                                   averaging_metrics, evaluate_averaging, revolutions_needed)
 from gearlib.ml.classifiers import evaluate, plan
-from gearlib.ml.crack_models import crack_model_band, crack_model_markdown, variant_crack_models
+from gearlib.ml.crack_models import (crack_model_band, crack_model_markdown, crack_model_transfer,
+                                     cross_model_detections, transfer_pairs, variant_crack_models)
 from gearlib.ml.config import WINDOW_MODELS, BenchmarkConfig, DetectionConfig, classifier_variant_of
 from gearlib.ml.detection import (
     DETECTOR_KEYS,
@@ -41,22 +42,28 @@ from gearlib.ml.summary import summarize, summary_markdown
 from gearlib.signals.features import BASELINE_FEATURE_NAMES, FEATURE_NAMES
 
 
-def crack_model_section(features_path, metrics: pd.DataFrame, pods: pd.DataFrame, det_cfg: DetectionConfig,
-                        detections: pd.DataFrame) -> tuple[pd.DataFrame, str]:
-    """The crack-model band (:mod:`gearlib.ml.crack_models`) of a dataset whose variants differ in their
-    crack model, and its summary section; an empty table and no section otherwise (or for a table
-    without its recorded configuration)."""
+def dataset_crack_models(features_path) -> tuple[dict[str, str], dict[str, str]]:
+    """Each variant's crack model and family (:func:`gearlib.ml.crack_models.variant_crack_models`)
+    from the dataset's recorded configuration; none for a table recorded without it."""
     dataset_config = read_metadata(features_path).get("config", {})
-    empty = pd.DataFrame({"family": pd.Series(dtype=str)})
     if "variant_sections" not in dataset_config:
-        return empty, ""
-    models, families = variant_crack_models(dataset_config)
+        return {}, {}
+    return variant_crack_models(dataset_config)
+
+
+def crack_model_section(models: dict[str, str], families: dict[str, str], metrics: pd.DataFrame,
+                        pods: pd.DataFrame, det_cfg: DetectionConfig, detections: pd.DataFrame,
+                        cross: pd.DataFrame) -> tuple[pd.DataFrame, pd.DataFrame, str]:
+    """The crack-model band and transfer (:mod:`gearlib.ml.crack_models`) of a dataset whose variants
+    differ in their crack model, and its summary section; empty tables and no section otherwise."""
+    empty = pd.DataFrame({"family": pd.Series(dtype=str)})
     alpha = min(det_cfg.false_alarm_rates)
     smallest = float(detections.loc[detections["crack_depth_mm"] > 0, "crack_depth_mm"].min())
-    band = crack_model_band(metrics, pods, alpha, det_cfg.reference, models, families, smallest)
+    band = crack_model_band(metrics, pods, alpha, det_cfg.reference, models, families, smallest) if models else empty
     if not len(band):
-        return empty, ""
-    return band, crack_model_markdown(band, alpha, det_cfg.reference)
+        return empty, empty, ""
+    transfer = crack_model_transfer(cross, detections, det_cfg, models, families, smallest)
+    return band, transfer, crack_model_markdown(band, alpha, det_cfg.reference, transfer=transfer)
 
 
 def write_benchmark(features_path: str | Path, out_dir: str | Path, benchmark_config: dict,
@@ -80,7 +87,9 @@ def write_benchmark(features_path: str | Path, out_dir: str | Path, benchmark_co
         ``pod.parquet`` and ``pod_curves.parquet``; with ``records_path`` those of
         :mod:`gearlib.ml.averaging`: ``averaging_detections.parquet``, ``averaging_metrics.parquet``,
         ``averaging_pod.parquet`` (the POD of the detectors a90 against N follows) and
-        ``averaging_a90.parquet`` (a90 against N).
+        ``averaging_a90.parquet`` (a90 against N); ``crack_models.parquet`` and
+        ``crack_model_transfer.parquet`` (:mod:`gearlib.ml.crack_models`, empty for a dataset of one
+        crack model).
     benchmark_config : dict
         The ``benchmark`` section of the config.
     windows_path : str or Path, optional
@@ -114,7 +123,9 @@ def write_benchmark(features_path: str | Path, out_dir: str | Path, benchmark_co
     long = pd.read_parquet(features_path)
     variants = [str(v) for v in pd.unique(long["variant"])]
     classifier_variant = classifier_variant_of(cfg, variants)
-    windows_sha, detections, inputs = None, [], {}
+    models, families = dataset_crack_models(features_path)
+    pairs = [(a, b) for a, b in transfer_pairs(models, families) if a in variants and b in variants]
+    windows_sha, detections, inputs, transfer_tables = None, [], {}, {}
     for variant in variants:
         sub = long[long["variant"] == variant]
         # the baseline-relative columns of a variant built with baselines (null in one without)
@@ -155,7 +166,13 @@ def write_benchmark(features_path: str | Path, out_dir: str | Path, benchmark_co
         t = note(f"{variant}: detection", t)
         if classifiers:
             inputs = {"features": features, "spectra": spectra}
+        if any(variant in pair for pair in pairs):
+            transfer_tables[variant] = {"features": det_features, "spectra": spectra}
     detections = pd.concat(detections, ignore_index=True)
+    cross = cross_model_detections(det_cfg, cfg, transfer_tables, pairs, n_jobs=n_jobs, log=log)
+    if pairs:
+        t = note(f"crack-model transfer: {len(pairs)} pairs of variants", t)
+    del transfer_tables
     features, spectra = inputs["features"], inputs["spectra"]
     alphas = det_cfg.false_alarm_rates
     det_metrics = detection_metrics(detections, alphas)
@@ -165,7 +182,8 @@ def write_benchmark(features_path: str | Path, out_dir: str | Path, benchmark_co
                             & (det_metrics["channel_set"] == det_cfg.reference[1])]
     curves = pod_curves(detections, pods, pd.concat([chosen, reference]))
     t = note(f"detection: {detections.groupby(DETECTOR_KEYS).ngroups} detectors x levels", t)
-    band, crack_section = crack_model_section(features_path, det_metrics, pods, det_cfg, detections)
+    band, transfer, crack_section = crack_model_section(models, families, det_metrics, pods, det_cfg, detections,
+                                                        cross)
     averaged = None
     if records_path is not None:
         avg_cfg = averaging_config(cfg.detection, cfg.averaging, feature_names)
@@ -202,6 +220,8 @@ def write_benchmark(features_path: str | Path, out_dir: str | Path, benchmark_co
         "confusion": write_parquet(confusion, out_dir / "confusion.parquet", provenance),
         "crack_models": write_parquet(band, out_dir / "crack_models.parquet", provenance,
                                       units={"a90_upper_mm": "mm", "band_low_mm": "mm", "band_high_mm": "mm"}),
+        "crack_model_transfer": write_parquet(transfer, out_dir / "crack_model_transfer.parquet", provenance,
+                                              units={"a90_upper_mm": "mm"}),
         "summary": write_parquet(summary, out_dir / "summary.parquet", provenance,
                                  units={"mae_mm_mean": "mm", "mae_mm_std": "mm", "total_fit_time_s": "s",
                                         "total_predict_time_s": "s"}),

@@ -171,9 +171,10 @@ def averaging_section(rep: HtmlReport, curves: pd.DataFrame, depth_range_mm: tup
     rep.table("a90_vs_revolutions", sel, "a90 [mm] against N: every row of averaging_a90.parquet", collapsed=True)
 
 
-def crack_model_section(rep: HtmlReport, band: pd.DataFrame) -> None:
-    """The part of the benchmark page on the crack model as an uncertainty (``crack_models.parquet``,
-    `gearlib.ml.crack_models`); nothing for a dataset whose variants share one crack model."""
+def crack_model_section(rep: HtmlReport, band: pd.DataFrame, transfer: pd.DataFrame | None = None) -> None:
+    """The part of the benchmark page on the crack model as an uncertainty (``crack_models.parquet``
+    and ``crack_model_transfer.parquet``, `gearlib.ml.crack_models`); nothing for a dataset whose
+    variants share one crack model."""
     if not len(band):
         return
     rep.heading("The crack model")
@@ -184,6 +185,13 @@ def crack_model_section(rep: HtmlReport, band: pd.DataFrame) -> None:
                   "a90 ≤ 0.5 mm holds.")
     rep.table("crack_models", band, "a90 of the reference and the best detector under each crack model, per family "
               "of variants, folds, feature set and noise level (crack_models.parquet)")
+    if transfer is not None and len(transfer):
+        rep.paragraph("The supervised detectors trained under one crack model and tested under another, the same "
+                      "folds (the healthy-only detectors see healthy runs only, the same under every model). "
+                      "train_crack_model = test_crack_model is each model's own evaluation; an a90 that holds there "
+                      "only is the model's signature learned, not a crack's.")
+        rep.table("crack_model_transfer", transfer, "a90 and balanced accuracy of each supervised detector per "
+                  "training and test crack model (crack_model_transfer.parquet)", collapsed=True)
 
 
 def benchmark_report(
@@ -206,7 +214,8 @@ def benchmark_report(
         ``detections``, ``metrics``, ``pods`` and ``curves``: ``detections.parquet``,
         ``detection_metrics.parquet``, ``pod.parquet`` and ``pod_curves.parquet``
         (`gearlib.ml.detection`); optionally ``averaging_a90``: ``averaging_a90.parquet``
-        (`gearlib.ml.averaging`) and ``crack_models``: ``crack_models.parquet`` (`gearlib.ml.crack_models`).
+        (`gearlib.ml.averaging`), ``crack_models`` and ``crack_model_transfer``: ``crack_models.parquet``
+        and ``crack_model_transfer.parquet`` (`gearlib.ml.crack_models`).
     main_protocol : str
         The honest protocol (runs kept together), used for the noise and confusion figures.
     leaky_protocol : str
@@ -219,7 +228,7 @@ def benchmark_report(
     rep = HtmlReport("gearlib: the fault-detection and classifier benchmark")
     detection_section(rep, detection["detections"], detection["metrics"], detection["pods"], detection["curves"])
     if "crack_models" in detection:
-        crack_model_section(rep, detection["crack_models"])
+        crack_model_section(rep, detection["crack_models"], detection.get("crack_model_transfer"))
     if "averaging_a90" in detection:
         depths = detection["detections"]["crack_depth_mm"]
         depths = depths[depths > 0]
@@ -285,7 +294,8 @@ def write_benchmark_report(html_path: str | Path, scores_path: str | Path, summa
     """Build ``reports/benchmark.html`` from the benchmark's Parquet outputs.
 
     ``detection_paths`` maps ``detections``, ``metrics``, ``pods``, ``curves`` and optionally
-    ``averaging_a90`` and ``crack_models`` to the detection tables (see :func:`benchmark_report`).
+    ``averaging_a90``, ``crack_models`` and ``crack_model_transfer`` to the detection tables (see
+    :func:`benchmark_report`).
     """
     rep = benchmark_report(pd.read_parquet(scores_path), pd.read_parquet(summary_path),
                            pd.read_parquet(confusion_path),

@@ -24,6 +24,7 @@ rule benchmark:
         averaging_pod="data/benchmark/averaging_pod.parquet",
         averaging_a90="data/benchmark/averaging_a90.parquet",
         crack_models="data/benchmark/crack_models.parquet",
+        crack_model_transfer="data/benchmark/crack_model_transfer.parquet",
     params:
         benchmark=config["benchmark"],
     threads: 2

@@ -58,6 +58,7 @@ rule report_benchmark:
         pod_curves="data/benchmark/pod_curves.parquet",
         averaging_a90="data/benchmark/averaging_a90.parquet",
         crack_models="data/benchmark/crack_models.parquet",
+        crack_model_transfer="data/benchmark/crack_model_transfer.parquet",
     output:
         html="reports/benchmark.html",
         figures=report_figures("benchmark", BENCHMARK_FIGURES, "Benchmark"),

@@ -14,7 +14,8 @@ path = write_benchmark_report(
     snakemake.input.confusion,
     {"detections": snakemake.input.detections, "metrics": snakemake.input.detection_metrics,
      "pods": snakemake.input.pod, "curves": snakemake.input.pod_curves,
-     "averaging_a90": snakemake.input.averaging_a90, "crack_models": snakemake.input.crack_models},
+     "averaging_a90": snakemake.input.averaging_a90, "crack_models": snakemake.input.crack_models,
+     "crack_model_transfer": snakemake.input.crack_model_transfer},
     figure_dir=Path(snakemake.output.figures[0]).parent,
 )
 print(f"wrote {path}", file=sys.stderr)
