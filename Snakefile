@@ -30,6 +30,7 @@ wildcard_constraints:
     speed_rpm=r"\d+(\.\d+)?",
     variant=r"[a-z][a-z0-9_]*",
     model=r"pem|fem_[a-z0-9.]+",
+    case=r"[a-z_]+?(_\d+(\.\d+)?mm)?",
 
 
 rule all:
@@ -43,4 +44,5 @@ include: "workflow/rules/simulate.smk"
 include: "workflow/rules/dataset.smk"
 include: "workflow/rules/benchmark.smk"
 include: "workflow/rules/paper.smk"
+include: "workflow/rules/faults.smk"
 include: "workflow/rules/report.smk"

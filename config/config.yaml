@@ -75,6 +75,24 @@ simulation:
                                    # (gearlib.dynamics.record; measured 1e-14 to 1e-10 on the default grid),
                                    # else it is integrated in full
 
+# Tooth faults besides the pitch crack (gearlib.physics.faults), each on pinion tooth 0, with their severities
+# in the unit of the key. Every severity grid and parameter here is an assumption (no measured fault of this
+# pair exists), spread over the fault's allowed range on this pair; reports/faults.html shows each fault's
+# stiffness, its independent check, spectrum and indicators. Limits are checked before any work.
+faults:
+  tip_chip:
+    depth_mm: [0.6, 1.2, 1.8]      # h_chip, radial depth of the removed tip from the tip circle; allowed (0, 2.61) mm,
+                                   # down to the lowest contact point of the flank. UoC has five chipping
+                                   # severities (config/faults-full.yaml); three here
+    width_fraction: 0.5            # w_chip / L: the chip covers half the face width from one end face
+  spall:
+    length_mm: [0.5, 1.0, 1.5]     # l, the pit's extent up the profile (arc length of the involute); allowed up to
+                                   # the tip, 2.17 mm from start_radius_mm
+    start_radius_mm: 26.5          # r_s, radius of the pit's lower edge: in the dedendum just below the pitch circle
+                                   # (r = 27 mm), where pitting starts on a driving pinion
+    width_fraction: 0.5            # w_spall / L
+  missing_tooth: {}                # tooth 0 broken off at the root: one severity
+
 # ---- Workflow: the experiment grid, variants, specimens, features and the published dataset ----------
 # Grid values are written out explicitly: they become file names (crack_0.3mm, ...).
 grid:

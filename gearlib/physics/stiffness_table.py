@@ -19,6 +19,7 @@ import pandas as pd
 from gearlib.core.io import write_parquet
 from gearlib.core.parameters import GearPair, ParameterError, check_range, load_config
 from gearlib.physics.crack import pitch_crack
+from gearlib.physics.faults import FaultCase, fault_stiffness_table
 from gearlib.physics.fem.crack import added_compliance_from_config, added_compliance_interpolant
 from gearlib.physics.geometry import mesh_geometry
 from gearlib.physics.mesh_stiffness import StiffnessModel, mean_mesh_stiffness_N_per_m, mesh_stiffness_revolution
@@ -100,7 +101,7 @@ def stiffness_table_from_config(config: dict[str, Any], crack_depth_m: float, ad
 
 
 def write_stiffness_table(path: str | Path, crack_depth_m: float, config_path: str | Path | None = None,
-                          method: str | None = None) -> Path:
+                          method: str | None = None, *, fault: FaultCase | None = None) -> Path:
     """Write one revolution of mesh stiffness to a Parquet file (CLI ``gearlib stiffness``).
 
     The file's metadata holds the gear parameters used (``gear_pair``, SI, with
@@ -120,6 +121,10 @@ def write_stiffness_table(path: str | Path, crack_depth_m: float, config_path: s
         YAML laid over the default configuration.
     method : {"pem", "fem"}, optional
         Crack model; default ``stiffness.method`` of the configuration.
+    fault : FaultCase, optional
+        A tooth fault besides the pitch crack (`gearlib.physics.faults`; ``crack_depth_m`` must be
+        0): the table is :func:`gearlib.physics.faults.fault_stiffness_table`, and the metadata add
+        ``fault``, ``severity``, ``severity_unit`` and ``fault_parameters``.
 
     Returns
     -------
@@ -134,7 +139,13 @@ def write_stiffness_table(path: str | Path, crack_depth_m: float, config_path: s
         pitch_crack(mesh_geometry(GearPair.from_config(config)).pinion, crack_depth_m,
                     math.radians(config["crack"]["angle_deg"]), config["crack"]["g_reading"])
         added = added_compliance_interpolant(added_compliance_from_config(config, crack_depth_m)[0])
-    df, gears, model, angle = _from_config(config, crack_depth_m, added)
+    if fault is not None and crack_depth_m != 0.0:
+        raise ParameterError(f"tooth 0 has one fault: with a {fault.fault}, crack_depth_m must be 0, got {crack_depth_m!r}")
+    if fault is None:
+        df, gears, model, angle = _from_config(config, crack_depth_m, added)
+    else:
+        df, gears, model = fault_stiffness_table(config, fault), GearPair.from_config(config), StiffnessModel.from_config(config)
+        angle = math.radians(config["crack"]["angle_deg"])
     geo = mesh_geometry(gears)
     metadata = {
         "stiffness_method": method,
@@ -149,4 +160,6 @@ def write_stiffness_table(path: str | Path, crack_depth_m: float, config_path: s
         "contact_ratio": geo.contact_ratio,
         "healthy_mean_mesh_stiffness_N_per_m": mean_mesh_stiffness_N_per_m(gears, model),
     }
+    if fault is not None:
+        metadata.update(fault.to_dict())
     return write_parquet(df, path, metadata=metadata, units=STIFFNESS_UNITS)

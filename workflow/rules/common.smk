@@ -9,6 +9,7 @@ from gearlib.core.channels import DEFAULT_CHANNELS
 from gearlib.sensors.housing import check_resonances
 from gearlib.core.parameters import ParameterError, variant_config
 from gearlib.sensors.path import sensor_config
+from gearlib.physics.faults import fault_cases
 from gearlib.physics.stiffness_table import crack_model_config, crack_model_name
 
 
@@ -56,6 +57,16 @@ def check_sensor(config):
 
 
 check_config(config)
+
+# Every tooth fault and severity of the faults section, checked against the pair's geometry before any job
+# (gearlib.physics.faults; ParameterError names the key and its range in its unit), by file-name label.
+FAULT_CASES = {case.name: case for case in fault_cases(config)}
+
+
+def fault_figures(cases):
+    """The fault page's figures: a stiffness and a spectrum figure per fault type (gearlib.report.faults_page)."""
+    kinds = list(dict.fromkeys(c.fault for c in cases.values()))
+    return [f"{what}_{kind}" for kind in kinds for what in ("stiffness", "spectrum")]
 
 
 def variant_configs(config):
@@ -170,7 +181,7 @@ def all_outputs():
     """Default targets: the dataset, the benchmark and the reports."""
     benchmark = expand("data/benchmark/{name}", name=["scores.parquet", "summary.parquet",
                                                       "summary.md", "confusion.parquet"])
-    reports = expand("reports/{name}.html", name=["paper", "dataset", "benchmark"])
+    reports = expand("reports/{name}.html", name=["paper", "dataset", "benchmark"] + (["faults"] if FAULT_CASES else []))
     return dataset_files() + benchmark + reports
 
 

@@ -309,6 +309,36 @@ properties:
       window_dtype: {type: string, enum: [float32, float64],
                      description: "storage type of the raw windows"}
 
+  faults:
+    type: object
+    additionalProperties: false
+    description: "tooth faults besides the pitch crack, on pinion tooth 0 (gearlib.physics.faults); limits that
+      depend on the geometry are checked by gearlib.physics.faults.fault_cases"
+    properties:
+      tip_chip:
+        type: object
+        additionalProperties: false
+        required: [depth_mm, width_fraction]
+        properties:
+          depth_mm: {type: array, minItems: 1, uniqueItems: true, items: {type: number, exclusiveMinimum: 0},
+                     description: "severities: radial depth h_chip of the removed tip [mm]"}
+          width_fraction: {type: number, exclusiveMinimum: 0, maximum: 1,
+                           description: "w_chip / L, the face width the chip covers"}
+      spall:
+        type: object
+        additionalProperties: false
+        required: [length_mm, start_radius_mm, width_fraction]
+        properties:
+          length_mm: {type: array, minItems: 1, uniqueItems: true, items: {type: number, exclusiveMinimum: 0},
+                      description: "severities: the pit's extent l up the profile [mm]"}
+          start_radius_mm: {type: number, exclusiveMinimum: 0, description: "radius r_s of the pit's lower edge [mm]"}
+          width_fraction: {type: number, exclusiveMinimum: 0, maximum: 1,
+                           description: "w_spall / L, the face width the pit covers"}
+      missing_tooth:
+        type: object
+        additionalProperties: false
+        description: "tooth 0 missing: no parameters"
+
   paper:
     type: object
     additionalProperties: false

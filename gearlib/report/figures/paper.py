@@ -4,7 +4,7 @@ model against finite elements, time responses, spectra and the Table 3 trends.""
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 
 import numpy as np
 import pandas as pd
@@ -197,7 +197,7 @@ def time_response_figure(
         for a in ax[row]:
             a.set_ylabel(channel_label(channel), fontsize=7)
             a.grid(alpha=0.3)
-        ax[row, 0].set_title(depth_label(q), loc="left", fontsize=9)
+        ax[row, 0].set_title(label(q), loc="left", fontsize=9)
     for col, unit in enumerate(("s", "ms", "s", "ms")):
         ax[-1, col].set_xlabel(f"time t [{unit}]")
     ax[0, 0].set_title("response", fontsize=9)
@@ -217,6 +217,7 @@ def spectrum_figure(
     harmonics: int = 4,
     sidebands: int = 6,
     zoom_harmonic: int = 1,
+    label: Callable[[float], str] = depth_label,
 ) -> Figure:
     """Amplitude spectra for several crack depths: mesh harmonics and shaft-order sidebands.
 
@@ -235,6 +236,8 @@ def spectrum_figure(
         Sideband orders k marked in the zoom.
     zoom_harmonic : int
         The zoom shows h f_m ± (sidebands + 1) f_s for this harmonic h.
+    label : callable
+        Key -> panel title (default the crack depth's; the fault page passes a fault's severity).
 
     Returns
     -------
@@ -267,7 +270,7 @@ def spectrum_figure(
             ax[row, 1].axvline(centre + k * shaft_frequency_Hz,
                                color="0.3" if k == 0 else "0.7", ls="--" if k == 0 else ":",
                                lw=0.7, zorder=0)
-        ax[row, 0].set_title(depth_label(q), loc="left", fontsize=9)
+        ax[row, 0].set_title(label(q), loc="left", fontsize=9)
         ax[row, 0].set_ylabel(f"amplitude [{unit}]", fontsize=8)
         for a_ in ax[row]:
             a_.grid(alpha=0.3)

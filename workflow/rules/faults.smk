@@ -1,0 +1,44 @@
+# Each tooth fault of the configuration's faults section at each severity (gearlib.physics.faults), run
+# nominally (no specimen variation, no sensor noise) at the paper's operating point: its stiffness table
+# and its time response, one job per case, for reports/faults.html beside the paper's healthy run.
+
+
+rule fault_run:
+    input:
+        config="data/paper/config.yaml",
+    output:
+        stiffness="data/faults/{case}/stiffness.parquet",
+        signals="data/faults/{case}/signals.parquet",
+    params:
+        case=lambda wildcards: FAULT_CASES[wildcards.case].to_dict(),
+        paper=config["paper"],
+    log:
+        "data/logs/faults/{case}.log",
+    benchmark:
+        "data/benchmarks/faults/{case}.tsv"
+    conda:
+        "../envs/gearlib.yaml"
+    script:
+        "../scripts/fault_run.py"
+
+
+rule report_faults:
+    input:
+        stiffness=expand("data/faults/{case}/stiffness.parquet", case=FAULT_CASES),
+        signals=expand("data/faults/{case}/signals.parquet", case=FAULT_CASES),
+        healthy_stiffness=stiffness_table(config, "0.0"),
+        healthy_signals="data/paper/signals_0.0mm.parquet",
+    output:
+        html="reports/faults.html",
+        figures=report_figures("faults", fault_figures(FAULT_CASES), "Tooth faults"),
+    params:
+        channel=config["paper"]["channel"],
+        features=config["report"]["dataset_features"],
+    log:
+        "data/logs/report/faults.log",
+    benchmark:
+        "data/benchmarks/report/faults.tsv"
+    conda:
+        "../envs/gearlib.yaml"
+    script:
+        "../scripts/report_faults.py"
