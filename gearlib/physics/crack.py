@@ -24,6 +24,11 @@ and the healthy section elsewhere. The paper does not define g. Two readings are
 The profile positions ("phi" in the paper) are expressed by the involute parameter alpha of
 `gearlib.physics.geometry`; both cases phi_g <= phi_d and phi_g > phi_d reduce to clipping the cracked
 interval [alpha_c, alpha_g] at the contact point's alpha_d.
+
+The same reduced section serves a crack that starts elsewhere on the flank (`place_crack`: any
+start alpha_c; the root crack of `gearlib.physics.root_crack` starts where the flank of the
+potential-energy tooth begins). `SectionCrack` is the placed crack; `PitchCrack` is its name
+where it is the pitch crack.
 """
 
 from __future__ import annotations
@@ -41,8 +46,8 @@ G_READINGS = ("half_thickness", "crack_tip")
 
 
 @dataclass(frozen=True)
-class PitchCrack:
-    """A crack at the pitch circle of one tooth.
+class SectionCrack:
+    """A crack from point c of one tooth's loaded flank, as the reduced section it leaves.
 
     Attributes
     ----------
@@ -85,10 +90,17 @@ class PitchCrack:
         return np.where(cracked, np.minimum(self.h_c1_m + h_x_m, 2.0 * h_x_m), 2.0 * h_x_m)
 
 
-def max_crack_depth_m(profile: ToothProfile, angle_rad: float) -> float:
+PitchCrack = SectionCrack  # the crack starting at the pitch circle (`pitch_crack`)
+
+
+def max_crack_depth_m(profile: ToothProfile, angle_rad: float, alpha_c_rad: float | None = None) -> float:
     """Deepest crack the model allows: its tip stays on the cracked side of the centreline
-    (h_c1 > 0) and below the tip circle [m]."""
-    alpha_c = float(profile.alpha_at_radius(profile.pitch_radius_m))
+    (h_c1 > 0) and below the tip circle [m].
+
+    ``alpha_c_rad`` is the profile parameter of the crack's start c [rad] (default: the pitch
+    circle's).
+    """
+    alpha_c = float(profile.alpha_at_radius(profile.pitch_radius_m)) if alpha_c_rad is None else float(alpha_c_rad)
     h_c = float(profile.h_m(alpha_c))
     to_centreline = h_c / math.sin(angle_rad)
     cos_a = math.cos(angle_rad)
@@ -102,7 +114,7 @@ def pitch_crack(
     depth_m: float,
     angle_rad: float = math.radians(45.0),
     g_reading: str = "half_thickness",
-) -> PitchCrack:
+) -> SectionCrack:
     """Validate a pitch-circle crack on ``profile`` and place its points c and g.
 
     Parameters
@@ -122,13 +134,46 @@ def pitch_crack(
         If the angle is out of range, the reading unknown, or the crack would cut through the
         tooth (depth at or beyond q_max).
     """
-    angle = check_range("crack_angle_rad", angle_rad, 0.0, math.pi / 2, low_open=True, unit="rad")
+    alpha_c = float(profile.alpha_at_radius(profile.pitch_radius_m))
+    return place_crack(profile, alpha_c, depth_m, angle_rad, g_reading)
+
+
+def place_crack(
+    profile: ToothProfile,
+    alpha_c_rad: float,
+    depth_m: float,
+    angle_rad: float,
+    g_reading: str = "half_thickness",
+    names: tuple[str, str] = ("crack_depth_m", "crack_angle_rad"),
+) -> SectionCrack:
+    """Validate a crack starting at the flank point of profile parameter alpha_c and place its g.
+
+    Parameters
+    ----------
+    profile : ToothProfile
+        The cracked tooth.
+    alpha_c_rad : float
+        Profile parameter alpha of the crack's start c [rad] (on the flank, at or above
+        ``profile.alpha_start_rad``).
+    depth_m, angle_rad, g_reading
+        q [m] in [0, q_max), the angle [rad] in (0, pi/2] and the reading of g, as in
+        `pitch_crack`.
+    names : (str, str)
+        Names of the depth and the angle in error messages.
+
+    Raises
+    ------
+    ParameterError
+        As `pitch_crack`, naming the parameter by ``names``.
+    """
+    depth_name, angle_name = names
+    angle = check_range(angle_name, angle_rad, 0.0, math.pi / 2, low_open=True, unit="rad")
     if g_reading not in G_READINGS:
         raise ParameterError(f"g_reading = {g_reading!r} must be one of {G_READINGS}")
-    q_max = max_crack_depth_m(profile, angle)
-    q = check_range("crack_depth_m", depth_m, 0.0, q_max, high_open=True, unit="m",
+    alpha_c = float(alpha_c_rad)
+    q_max = max_crack_depth_m(profile, angle, alpha_c)
+    q = check_range(depth_name, depth_m, 0.0, q_max, high_open=True, unit="m",
                     reason="deeper cracks cut through the tooth")
-    alpha_c = float(profile.alpha_at_radius(profile.pitch_radius_m))
     h_c = float(profile.h_m(alpha_c))
     h_c1 = h_c - q * math.sin(angle)
     if q == 0.0:
@@ -141,15 +186,16 @@ def pitch_crack(
     else:
         y_tip = float(profile.y_m(alpha_c)) + q * math.cos(angle)
         alpha_g = brentq(lambda a: float(profile.y_m(a)) - y_tip, alpha_c, profile.alpha_tip_rad, xtol=1e-15)
-    return PitchCrack(depth_m=q, angle_rad=angle, h_c_m=h_c, alpha_c_rad=alpha_c, alpha_g_rad=alpha_g, g_reading=g_reading)
+    return SectionCrack(depth_m=q, angle_rad=angle, h_c_m=h_c, alpha_c_rad=alpha_c, alpha_g_rad=alpha_g,
+                        g_reading=g_reading)
 
 
-def section_properties(crack: PitchCrack | None, alpha_rad, h_x_m, width_m: float):
+def section_properties(crack: SectionCrack | None, alpha_rad, h_x_m, width_m: float):
     """Effective area A_x [m^2] and second moment I_x [m^4] of the tooth section.
 
     Parameters
     ----------
-    crack : PitchCrack or None
+    crack : SectionCrack or None
         The crack (None: healthy section 2 h_x).
     alpha_rad : array_like
         Profile parameter of the section [rad].

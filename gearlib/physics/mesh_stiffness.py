@@ -20,7 +20,8 @@ for the bore radius r_int, and the Hertzian contact term of Yang and Lin (1987),
 k_h = pi E L / (4 (1 - nu^2)). One tooth pair: k = 1 / (1/k_h + sum over both teeth).
 
 A pitch-circle crack on the pinion (`gearlib.physics.crack`) changes I_x and A_x in the bending and
-shear terms; as in the paper, the Hertz and axial terms keep the healthy section.
+shear terms; as in the paper, the Hertz and axial terms keep the healthy section. A root crack
+(`gearlib.physics.root_crack`) is the same reduced section started at the bottom of the flank.
 
 The integrals use fixed Gauss-Legendre rules on each smooth piece of the tooth (straight part
 below the base circle, involute below the crack, cracked interval, involute above), vectorised
@@ -46,9 +47,11 @@ import numpy as np
 import pandas as pd
 from scipy.optimize import brentq
 
-from gearlib.physics.crack import G_READINGS, PitchCrack, pitch_crack, section_properties
+from gearlib.physics.crack import G_READINGS, SectionCrack, pitch_crack, section_properties
 from gearlib.physics.geometry import MeshGeometry, ToothProfile, mesh_geometry
-from gearlib.physics.tooth_faults import Spall, TipChip, check_spall, check_tip_chip, faulty_pair_stiffness
+from gearlib.physics.root_crack import RootCrack, check_root_crack
+from gearlib.physics.tooth_faults import (Spall, TipChip, check_spall, check_tip_chip, faulty_pair_stiffness,
+                                          parallel_slices_N_per_m)
 from gearlib.core.parameters import GearPair, ParameterError, check_integer, check_range, load_config
 
 # Sainsot, Velex and Duverger (2004), Table 1: X*(h_f, theta_f) = A/theta_f^2 + B h_f^2
@@ -165,7 +168,7 @@ def tooth_compliances(
     alpha_d_rad,
     gears: GearPair,
     bore_radius_m: float,
-    crack: PitchCrack | None = None,
+    crack: SectionCrack | None = None,
     quadrature_nodes: int = 16,
 ) -> dict[str, np.ndarray]:
     """Bending, shear, axial and fillet-foundation compliance of one tooth [m/N].
@@ -180,8 +183,9 @@ def tooth_compliances(
         Material (E [Pa], nu [-]) and tooth width L [m].
     bore_radius_m : float
         Bore radius r_int of the gear body [m].
-    crack : PitchCrack, optional
-        A pitch-circle crack on this tooth.
+    crack : SectionCrack, optional
+        A crack on this tooth (`gearlib.physics.crack.pitch_crack`,
+        `gearlib.physics.root_crack.check_root_crack`).
     quadrature_nodes : int
         Gauss-Legendre nodes per smooth piece of the tooth.
 
@@ -235,7 +239,7 @@ def tooth_compliances(
 def single_pair_stiffness(
     gears: GearPair,
     path_m,
-    crack: PitchCrack | None = None,
+    crack: SectionCrack | None = None,
     model: StiffnessModel | None = None,
     geometry: MeshGeometry | None = None,
 ) -> dict[str, np.ndarray]:
@@ -248,8 +252,8 @@ def single_pair_stiffness(
     path_m : array_like
         Contact positions s along the line of action, measured from T1 (pinion base tangent
         point) [m]; the path of contact is [s_A, s_E] (`gearlib.physics.geometry.MeshGeometry`).
-    crack : PitchCrack, optional
-        A crack on the pinion tooth of this pair.
+    crack : SectionCrack, optional
+        A crack (pitch or root, across the whole width) on the pinion tooth of this pair.
     model : StiffnessModel, optional
         Bore radii, quadrature and g reading (default: from the configuration).
     geometry : MeshGeometry, optional
@@ -328,10 +332,10 @@ def mesh_stiffness_revolution(
     model: StiffnessModel | None = None,
     added_compliance=None,
     missing_tooth: bool = False,
-    fault: TipChip | Spall | None = None,
+    fault: TipChip | Spall | RootCrack | None = None,
 ) -> pd.DataFrame:
     """Mesh stiffness over one pinion revolution, with a pitch-circle crack on pinion tooth 0
-    (or with tooth 0 missing, its tip chipped or its flank spalled).
+    (or with tooth 0 missing, its tip chipped, its flank spalled or its root cracked).
 
     Parameters
     ----------
@@ -348,15 +352,18 @@ def mesh_stiffness_revolution(
     added_compliance : callable, optional
         dC(s) [m/N] of the crack at path positions s [m] (the finite-element crack model,
         `gearlib.physics.fem.crack`): the cracked pair is then 1 / (1/k_healthy(s) + dC(s)) instead of the
-        potential-energy crack.
+        potential-energy crack. With ``fault=RootCrack(...)``, dC is the root crack's across the
+        whole width (its slices then as below).
     missing_tooth : bool
         Pinion tooth 0 is missing (broken off at the root): its pair carries nothing, so the mesh
         stiffness is 0 wherever no other pair is in contact, for (2 - epsilon) of its mesh
         period, epsilon the contact ratio. Needs ``crack_depth_m = 0``.
-    fault : TipChip or Spall, optional
+    fault : TipChip, Spall or RootCrack, optional
         Tooth 0's tip chipped or its flank spalled (`gearlib.physics.tooth_faults`, the slice
         method): where the contact lies in the fault its pair keeps the rest of the width only.
-        Needs ``crack_depth_m = 0``.
+        Or its root cracked (`gearlib.physics.root_crack`, with the model's g reading): the cracked
+        width is the cracked tooth, the rest the healthy one, in parallel. Needs
+        ``crack_depth_m = 0``.
 
     Returns
     -------
@@ -386,13 +393,16 @@ def mesh_stiffness_revolution(
     n_rev = int(n_rev)
     crack = pitch_crack(geo.pinion, crack_depth_m, crack_angle_rad, model.g_reading)
     crack = crack if crack.depth_m > 0.0 else None
+    other = "a root crack" if isinstance(fault, RootCrack) else "a missing tooth, a chip or a spall"
     if (missing_tooth or fault is not None) and crack is not None:
-        raise ParameterError(f"tooth 0 has one fault: with a missing tooth, a chip or a spall, crack_depth_m must be "
+        raise ParameterError(f"tooth 0 has one fault: with {other}, crack_depth_m must be "
                              f"0, got {crack_depth_m!r}")
     if missing_tooth and fault is not None:
-        raise ParameterError("tooth 0 has one fault: a missing tooth carries no chip or spall")
+        raise ParameterError(f"tooth 0 has one fault: a missing tooth carries no {'root crack' if isinstance(fault, RootCrack) else 'chip or spall'}")
     if isinstance(fault, TipChip):
         check_tip_chip(fault, geo, gears.tooth_width_m)
+    elif isinstance(fault, RootCrack):
+        root_crack = check_root_crack(fault, geo.pinion, gears.tooth_width_m, model.g_reading)
     elif fault is not None:
         check_spall(fault, geo, gears.tooth_width_m)
 
@@ -405,6 +415,14 @@ def mesh_stiffness_revolution(
     healthy = single_pair_stiffness(gears, path, None, model, geo)["pair_N_per_m"]
     if missing_tooth:
         cracked = np.zeros_like(healthy)
+    elif isinstance(fault, RootCrack):
+        if root_crack.depth_m == 0.0:
+            whole = healthy
+        elif added_compliance is not None:
+            whole = 1.0 / (1.0 / healthy + added_compliance(path))
+        else:
+            whole = single_pair_stiffness(gears, path, root_crack, model, geo)["pair_N_per_m"]
+        cracked = parallel_slices_N_per_m(whole, healthy, fault.width_m, gears.tooth_width_m)
     elif fault is not None:
         cracked = faulty_pair_stiffness(healthy, path, fault, geo, gears.tooth_width_m)
     elif crack is None:

@@ -151,4 +151,15 @@ def faulty_pair_stiffness(healthy_N_per_m: np.ndarray, path_m: np.ndarray, fault
     else:
         low, high = spall_path_m(fault, geo)
         inside = (s >= low) & (s <= high)
-    return np.where(inside, healthy_N_per_m * (1.0 - fault.width_m / tooth_width_m), healthy_N_per_m)
+    return np.where(inside, parallel_slices_N_per_m(0.0, healthy_N_per_m, fault.width_m, tooth_width_m),
+                    healthy_N_per_m)
+
+
+def parallel_slices_N_per_m(faulty_N_per_m, healthy_N_per_m, fault_width_m: float, tooth_width_m: float):
+    """Stiffness [N/m] of a pair whose tooth is faulty over the width w and whole over L - w.
+
+    The slice method: the slices act in parallel and every potential-energy term is
+    proportional to the width, so the pair is k_faulty w / L + k_healthy (1 - w / L), with
+    k_faulty and k_healthy the pairs of a tooth faulty and whole across the face width L [N/m].
+    """
+    return faulty_N_per_m * (fault_width_m / tooth_width_m) + healthy_N_per_m * (1.0 - fault_width_m / tooth_width_m)
