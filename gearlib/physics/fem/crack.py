@@ -17,10 +17,12 @@ import pandas as pd
 
 from gearlib.core.parameters import GearPair, ParameterError, check_range
 from gearlib.physics.crack import pitch_crack
-from gearlib.physics.fem.mesh import chain_builder, form_radius_m, mesh_with_slit, sector_outline
+from gearlib.physics.fem.mesh import (chain_builder, form_radius_m, mesh_with_slit, mouth_curve, mouth_point,
+                                      sector_outline)
 from gearlib.physics.fem.settings import FEMError, FEMSettings
 from gearlib.physics.fem.solve import ElasticBody, compliances, patch_load
 from gearlib.physics.geometry import MeshGeometry, mesh_geometry
+from gearlib.physics.root_crack import RootCrack, check_root_crack, root_crack_start_radius_m
 
 
 def hertz_half_width_m(gears: GearPair, geometry: MeshGeometry, path_m, force_N: float) -> np.ndarray:
@@ -45,35 +47,73 @@ def path_samples_m(geometry: MeshGeometry, settings: FEMSettings) -> np.ndarray:
     return s
 
 
-def pinion_body(gears: GearPair, crack_depth_m: float, crack_angle_rad: float, bore_radius_m: float,
-                settings: FEMSettings) -> ElasticBody:
-    """Mesh and factorise the pinion sector with a crack of depth q (0: the healthy sector).
+CRACK_LOCATIONS = ("pitch", "root")
+
+
+def crack_line(gears: GearPair, crack_depth_m: float, crack_angle_rad: float,
+               location: str = "pitch") -> tuple[float, np.ndarray, np.ndarray | None]:
+    """The crack as a straight line from its mouth on the pinion tooth's loaded side, in the tooth frame.
+
+    ``location="pitch"``: the pitch crack (`gearlib.physics.crack.pitch_crack`), mouth c on the
+    flank at the pitch circle; ``"root"``: the root crack (`gearlib.physics.root_crack`), mouth at
+    the radius where the potential-energy tooth's flank begins (r_b), on the fillet. Either way
+    the tip is q sin(alpha) closer to the centreline and q cos(alpha) higher than the mouth.
+
+    Returns
+    -------
+    (mouth_radius_m, mouth_xy, tip_xy)
+        The mouth's radius [m], the mouth and the tip (None for q = 0) as (h, y) [m].
 
     Raises
     ------
     ParameterError
-        For a crack the tooth cannot hold (`gearlib.physics.crack.pitch_crack`) or a bore outside the root.
+        For an unknown location or a crack the tooth cannot hold (the checks of
+        `pitch_crack` and `check_root_crack`).
+    """
+    if location not in CRACK_LOCATIONS:
+        raise ParameterError(f"crack location = {location!r} must be one of {CRACK_LOCATIONS}")
+    profile = mesh_geometry(gears).pinion
+    if location == "pitch":
+        crack = pitch_crack(profile, crack_depth_m, crack_angle_rad)
+        radius = profile.pitch_radius_m
+    else:
+        crack = check_root_crack(RootCrack(crack_depth_m, crack_angle_rad, gears.tooth_width_m), profile,
+                                 gears.tooth_width_m)
+        radius = root_crack_start_radius_m(profile)
+    mouth = mouth_point(profile, gears, radius)
+    tip_xy = None
+    if crack.depth_m > 0.0:
+        tip_xy = mouth + crack.depth_m * np.array([-math.sin(crack.angle_rad), math.cos(crack.angle_rad)])
+    return radius, mouth, tip_xy
+
+
+def pinion_body(gears: GearPair, crack_depth_m: float, crack_angle_rad: float, bore_radius_m: float,
+                settings: FEMSettings, location: str = "pitch") -> ElasticBody:
+    """Mesh and factorise the pinion sector with a crack of depth q (0: the healthy sector).
+
+    ``location``: ``"pitch"`` or ``"root"`` (`crack_line`).
+
+    Raises
+    ------
+    ParameterError
+        For a crack the tooth cannot hold (`crack_line`) or a bore outside the root.
     FEMError
         If gmsh fails (stage "meshing") or K cannot be factorised ("solution").
     """
-    geo = mesh_geometry(gears)
-    profile = geo.pinion
-    crack = pitch_crack(profile, crack_depth_m, crack_angle_rad)
+    profile = mesh_geometry(gears).pinion
+    mouth_radius, _, tip_xy = crack_line(gears, crack_depth_m, crack_angle_rad, location)
     check_range("stiffness.bore_radius_pinion_m", bore_radius_m, 0.0, 0.9 * profile.root_radius_m,
                 low_open=True, unit="m")
-    chain = sector_outline(profile, gears, bore_radius_m, settings.teeth_each_side)
+    chain = sector_outline(profile, gears, bore_radius_m, settings.teeth_each_side, mouth_radius_m=mouth_radius)
     phi_cut = (settings.teeth_each_side + 0.5) * 2.0 * math.pi / profile.teeth
     start = np.array([[bore_radius_m * math.sin(phi_cut)], [bore_radius_m * math.cos(phi_cut)]])
-    tip_xy = None
-    if crack.depth_m > 0.0:
-        c = np.array([crack.h_c_m, float(profile.y_m(crack.alpha_c_rad))])
-        tip_xy = c + crack.depth_m * np.array([-math.sin(crack.angle_rad), math.cos(crack.angle_rad)])
-    build = chain_builder(chain, start, tip_xy, "flank_below_c")
-    refinements = [("flank_below_c", settings.size_flank_m, 0.5e-3), ("flank_above_c", settings.size_flank_m, 0.5e-3)]
+    build = chain_builder(chain, start, tip_xy, mouth_curve(profile, gears, mouth_radius))
+    flank = [name for name in ("flank_below_c", "flank_above_c") if any(c[2] == name for c in chain)]
+    refinements = [(name, settings.size_flank_m, 0.5e-3) for name in flank]
     if tip_xy is not None:
         refinements += [("crack", settings.size_crack_m, 0.3e-3), ("crack_tip", settings.size_crack_tip_m, 0.1e-3)]
     slit = mesh_with_slit(build, settings.size_far_m, refinements)
-    slit.curves["loaded_flank"] = np.union1d(slit.curves["flank_below_c"], slit.curves["flank_above_c"])
+    slit.curves["loaded_flank"] = np.unique(np.concatenate([slit.curves[name] for name in flank]))
     slit.curves["fixed"] = np.union1d(slit.curves["bore"], slit.curves["cut"])
     return ElasticBody(slit, gears.youngs_modulus_Pa, gears.poisson_ratio, gears.tooth_width_m, ["fixed"])
 
@@ -104,7 +144,8 @@ def flank_loads(body: ElasticBody, gears: GearPair, path_m: np.ndarray, half_wid
 
 
 def crack_compliance(gears: GearPair, crack_depth_m: float, crack_angle_rad: float, bore_radius_m: float,
-                     torque_Nm: float, settings: FEMSettings, path_m: np.ndarray | None = None) -> pd.DataFrame:
+                     torque_Nm: float, settings: FEMSettings, path_m: np.ndarray | None = None,
+                     location: str = "pitch") -> pd.DataFrame:
     """Compliance of the pinion tooth along the path of contact, healthy and cracked, by FE.
 
     Parameters
@@ -112,7 +153,7 @@ def crack_compliance(gears: GearPair, crack_depth_m: float, crack_angle_rad: flo
     gears : GearPair
         Geometry, material and the face width L (the plane-stress thickness).
     crack_depth_m, crack_angle_rad : float
-        q [m] (> 0) and alpha [rad] of the pitch-circle crack.
+        q [m] (> 0) and alpha [rad] of the crack (for the root crack its nu).
     bore_radius_m : float
         Bore radius r_int of the pinion, where the sector is fixed [m].
     torque_Nm : float
@@ -121,6 +162,8 @@ def crack_compliance(gears: GearPair, crack_depth_m: float, crack_angle_rad: flo
         Mesh and solver settings.
     path_m : ndarray, optional
         Load positions s [m]; by default `path_samples_m`.
+    location : {"pitch", "root"}
+        The pitch crack or the root crack (`crack_line`), across the whole face width.
 
     Returns
     -------
@@ -131,7 +174,7 @@ def crack_compliance(gears: GearPair, crack_depth_m: float, crack_angle_rad: flo
         the crack-face pair count and the wall times [s].
     """
     t0 = time.perf_counter()
-    body = pinion_body(gears, crack_depth_m, crack_angle_rad, bore_radius_m, settings)
+    body = pinion_body(gears, crack_depth_m, crack_angle_rad, bore_radius_m, settings, location)
     t_mesh = time.perf_counter() - t0
     geo = mesh_geometry(gears)
     s = path_samples_m(geo, settings) if path_m is None else np.asarray(path_m, dtype=float)

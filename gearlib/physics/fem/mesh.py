@@ -15,6 +15,7 @@ from dataclasses import dataclass
 from typing import Any, Callable
 
 import numpy as np
+from scipy.optimize import brentq
 
 from gearlib.core.parameters import GearPair
 from gearlib.physics.fem.settings import FEMError
@@ -179,6 +180,27 @@ def _open_slit(points, tri, curves, crack_nodes, mouth_xy, tip_xy) -> SlitMesh:
 
 # ---- the pinion sector ------------------------------------------------------------------------
 
+def _fillet_roll_range_rad(profile: ToothProfile, gears: GearPair) -> tuple[float, float, float, float, float]:
+    """Rack tip round of the fillet: (phi_foot, phi_form, rho, x_c, y_c) [rad, rad, m, m, m] (`fillet_points`)."""
+    m, a0, rp = gears.module_m, gears.pressure_angle_rad, profile.pitch_radius_m
+    dedendum = gears.dedendum_coefficient * m
+    rho = (gears.dedendum_coefficient - gears.addendum_coefficient) * m / (1.0 - math.sin(a0))
+    xc = math.pi * m / 4 + (dedendum - rho) * math.tan(a0) + rho / math.cos(a0)
+    yc = rp - dedendum + rho
+    return xc / rp, (xc + (dedendum - rho) / math.tan(a0)) / rp, rho, xc, yc
+
+
+def _fillet_at_roll(profile: ToothProfile, gears: GearPair, phi: np.ndarray) -> np.ndarray:
+    """Fillet points (2, n) [m] cut at the rack's roll angles ``phi`` [rad] (`fillet_points`)."""
+    rp = profile.pitch_radius_m
+    _, _, rho, xc, yc = _fillet_roll_range_rad(profile, gears)
+    cx, cy = xc - rp * phi, np.full_like(phi, yc)
+    dist = np.hypot(cx, cy - rp)
+    px, py = cx + rho * cx / dist, cy + rho * (cy - rp) / dist
+    # into the gear's frame: rotate back by the roll angle
+    return np.stack([px * np.cos(phi) + py * np.sin(phi), -px * np.sin(phi) + py * np.cos(phi)])
+
+
 def fillet_points(profile: ToothProfile, gears: GearPair, n: int = 24) -> np.ndarray:
     """Trochoidal fillet of the right flank in the tooth frame (x = h, y along the centreline) [m].
 
@@ -194,17 +216,26 @@ def fillet_points(profile: ToothProfile, gears: GearPair, n: int = 24) -> np.nda
     ndarray, shape (2, n)
         From the foot (root circle) to the form circle.
     """
-    m, a0, rp = gears.module_m, gears.pressure_angle_rad, profile.pitch_radius_m
-    dedendum = gears.dedendum_coefficient * m
-    rho = (gears.dedendum_coefficient - gears.addendum_coefficient) * m / (1.0 - math.sin(a0))
-    xc = math.pi * m / 4 + (dedendum - rho) * math.tan(a0) + rho / math.cos(a0)
-    yc = rp - dedendum + rho
-    phi = np.linspace(xc / rp, (xc + (dedendum - rho) / math.tan(a0)) / rp, n)
-    cx, cy = xc - rp * phi, np.full_like(phi, yc)
-    dist = np.hypot(cx, cy - rp)
-    px, py = cx + rho * cx / dist, cy + rho * (cy - rp) / dist
-    # into the gear's frame: rotate back by the roll angle
-    return np.stack([px * np.cos(phi) + py * np.sin(phi), -px * np.sin(phi) + py * np.cos(phi)])
+    phi_foot, phi_form = _fillet_roll_range_rad(profile, gears)[:2]
+    return _fillet_at_roll(profile, gears, np.linspace(phi_foot, phi_form, n))
+
+
+def fillet_split(profile: ToothProfile, gears: GearPair, radius_m: float, n: int = 24) -> tuple[np.ndarray, np.ndarray]:
+    """The fillet of `fillet_points` in two pieces meeting at its point of radius ``radius_m`` [m].
+
+    The fillet's radius grows from the root circle (foot) to the form circle; the point is found
+    by Brent's method in the rack's roll angle. Returns (foot to the point, the point to the
+    form circle), each (2, n // 2 + 1) [m]; the point closes the first and opens the second.
+    """
+    phi_foot, phi_form = _fillet_roll_range_rad(profile, gears)[:2]
+
+    def radius(phi):
+        return float(np.hypot(*_fillet_at_roll(profile, gears, np.array([phi]))[:, 0])) - radius_m
+
+    phi_mouth = brentq(radius, phi_foot, phi_form, xtol=1e-15)
+    k = n // 2 + 1
+    return (_fillet_at_roll(profile, gears, np.linspace(phi_foot, phi_mouth, k)),
+            _fillet_at_roll(profile, gears, np.linspace(phi_mouth, phi_form, k)))
 
 
 def form_radius_m(profile: ToothProfile, gears: GearPair) -> float:
@@ -219,19 +250,24 @@ def _rotate(xy: np.ndarray, angle_rad: float) -> np.ndarray:
 
 
 def sector_outline(profile: ToothProfile, gears: GearPair, bore_radius_m: float, teeth_each_side: int,
-                    flank_points: int = 40) -> list[tuple[str, np.ndarray, str]]:
+                    flank_points: int = 40, mouth_radius_m: float | None = None) -> list[tuple[str, np.ndarray, str]]:
     """The sector's boundary as a closed chain of (kind, points, name), kind "line", "arc" or "spline".
 
     Counter-clockwise from the bore at the right cut; each entry gives the points after the
     chain's current end (for an arc only its end; arcs are centred on the gear centre). The
-    cracked tooth (k = 0) has its right (loaded) involute in two pieces meeting at c, named
-    "flank_below_c" and "flank_above_c".
+    cracked tooth (k = 0) has its right (loaded) side split at the crack's mouth c, of radius
+    ``mouth_radius_m`` [m] (default the pitch radius): on the involute (at or above the form
+    circle) into "flank_below_c" and "flank_above_c"; on the fillet (below it) into
+    "fillet_below_c" and "fillet_above_c", its involute then whole as "flank_above_c". Either
+    way the piece that ends at the mouth is `mouth_curve`'s.
     """
     z = profile.teeth
     pitch = 2.0 * math.pi / z
     fillet = fillet_points(profile, gears)
     a_form = float(profile.alpha_at_radius(np.hypot(*fillet[:, -1])))
-    a_c = float(profile.alpha_at_radius(profile.pitch_radius_m))
+    on_fillet = mouth_radius_m is not None and mouth_curve(profile, gears, mouth_radius_m) == "fillet_below_c"
+    r_c = profile.pitch_radius_m if mouth_radius_m is None or on_fillet else mouth_radius_m
+    a_c = float(profile.alpha_at_radius(r_c))
     lower = np.linspace(a_form, a_c, flank_points // 2)
     upper = np.linspace(a_c, profile.alpha_tip_rad, flank_points // 2)
     whole = np.concatenate([lower, upper[1:]])
@@ -250,12 +286,18 @@ def sector_outline(profile: ToothProfile, gears: GearPair, bore_radius_m: float,
         rot = lambda xy: _rotate(xy, k * pitch)  # noqa: E731
         right_fillet = rot(fillet)
         chain.append(("arc", right_fillet[:, :1], "root"))
-        chain.append(("spline", right_fillet[:, 1:], "fillet"))
-        if k == 0:
+        if k != 0:
+            chain.append(("spline", right_fillet[:, 1:], "fillet"))
+            chain.append(("spline", rot(involute(whole))[:, 1:], "flank"))
+        elif on_fillet:
+            below, above = fillet_split(profile, gears, mouth_radius_m, fillet.shape[1])
+            chain.append(("spline", rot(below)[:, 1:], "fillet_below_c"))
+            chain.append(("spline", rot(above)[:, 1:], "fillet_above_c"))
+            chain.append(("spline", rot(involute(whole))[:, 1:], "flank_above_c"))
+        else:
+            chain.append(("spline", right_fillet[:, 1:], "fillet"))
             chain.append(("spline", rot(involute(lower))[:, 1:], "flank_below_c"))
             chain.append(("spline", rot(involute(upper))[:, 1:], "flank_above_c"))
-        else:
-            chain.append(("spline", rot(involute(whole))[:, 1:], "flank"))
         left_involute = rot(mirror * involute(whole[::-1]))
         chain.append(("arc", left_involute[:, :1], "tip"))
         chain.append(("spline", left_involute[:, 1:], "flank"))
@@ -264,6 +306,21 @@ def sector_outline(profile: ToothProfile, gears: GearPair, bore_radius_m: float,
     chain.append(("line", polar(bore_radius_m, -phi_cut), "cut"))
     chain.append(("arc", polar(bore_radius_m, phi_cut), "bore"))
     return chain
+
+
+def mouth_curve(profile: ToothProfile, gears: GearPair, mouth_radius_m: float) -> str:
+    """Name of the outline piece of the cracked tooth that ends at a mouth of radius ``mouth_radius_m`` [m]
+    (`sector_outline`): "flank_below_c" on the involute, "fillet_below_c" below the form circle."""
+    return "flank_below_c" if mouth_radius_m >= form_radius_m(profile, gears) else "fillet_below_c"
+
+
+def mouth_point(profile: ToothProfile, gears: GearPair, mouth_radius_m: float) -> np.ndarray:
+    """The point of radius ``mouth_radius_m`` [m] on the cracked tooth's loaded side, (h, y) [m]:
+    on the involute, or on the fillet below the form circle (where `sector_outline` splits it)."""
+    if mouth_curve(profile, gears, mouth_radius_m) == "fillet_below_c":
+        return fillet_split(profile, gears, mouth_radius_m)[0][:, -1]
+    a_c = float(profile.alpha_at_radius(mouth_radius_m))
+    return np.array([float(profile.h_m(a_c)), float(profile.y_m(a_c))])
 
 
 def chain_builder(chain, start_xy: np.ndarray, crack_tip_xy: np.ndarray | None, mouth_after: str):
