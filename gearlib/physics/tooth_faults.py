@@ -25,7 +25,9 @@ section the pit removes from the tooth, tens of micrometres against a tooth mill
 is neglected, and so is the edge profile of the pit.
 
 A missing tooth is :func:`gearlib.physics.mesh_stiffness.mesh_stiffness_revolution` with
-``missing_tooth=True``.
+``missing_tooth=True``. A root crack over part of the width (`gearlib.physics.root_crack`) uses
+the same slices (`parallel_slices_N_per_m`), its cracked slices carrying the cracked tooth's
+stiffness instead of none.
 """
 
 from __future__ import annotations

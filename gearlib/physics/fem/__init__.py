@@ -13,9 +13,12 @@ same quantity independently, by two-dimensional elasticity:
   rest of the gear body).
 * Crack: the paper's, from point c (loaded flank, pitch circle), straight, at angle alpha to the
   normal of the centreline towards the tip (tip q sin(alpha) closer to the centreline and
-  q cos(alpha) higher, as in `gearlib.physics.crack`), depth q. A zero-width slit: the mesh is built
-  with the crack line embedded, then its nodes (all but the tip) are duplicated and the elements
-  on one side moved onto the copies.
+  q cos(alpha) higher, as in `gearlib.physics.crack`), depth q. Or the root crack of
+  `gearlib.physics.root_crack` (``location="root"``): the same straight line, its mouth on the
+  trochoidal fillet at the radius where the potential-energy tooth's flank begins (r_b for the
+  pinion), the fillet split there (`crack.crack_line`: one mouth and one direction for both).
+  A zero-width slit: the mesh is built with the crack line embedded, then its nodes (all but the
+  tip) are duplicated and the elements on one side moved onto the copies.
 * Contact of the crack faces: unilateral (the faces may open, never pass through each other),
   with Coulomb friction of coefficient mu (0: frictionless).
   The faces match node for node, so the contact is written at the node pairs of the two faces.
