@@ -149,6 +149,23 @@ def test_partial_width_is_a_cracked_and_a_healthy_tooth_in_parallel():
                                rtol=1e-9, atol=1e-9 * healthy.max())
 
 
+def test_an_fe_added_compliance_is_a_spring_in_series_on_the_cracked_slices():
+    """With added_compliance dC(s) the cracked pair is 1 / (1/k_healthy + dC) across the whole
+    width (springs in series), and over half the width half of it beside half the healthy pair."""
+    dC = 2e-10  # m/N, constant along the path
+    healthy = mesh_stiffness_revolution(GEARS, model=MODEL)
+    tooth0 = healthy["cracked_tooth_in_contact"].to_numpy()
+    for w in (L, 0.5 * L):
+        t = mesh_stiffness_revolution(GEARS, model=MODEL, fault=RootCrack(1.1e-3, NU, w),
+                                      added_compliance=lambda s: np.full_like(s, dC))
+        new = healthy["pair_1_N_per_m"].to_numpy()
+        in_series = 1.0 / (1.0 / new + dC)
+        expected = (w / L) * in_series + (1.0 - w / L) * new
+        first = np.arange(len(t)) < 3600 // Z1  # tooth 0 is the newest pair during its first pitch
+        np.testing.assert_allclose(t["pair_1_N_per_m"].to_numpy()[first], expected[first], rtol=1e-12)
+        np.testing.assert_array_equal(t["pair_1_N_per_m"].to_numpy()[~first & ~tooth0], new[~first & ~tooth0])
+
+
 def test_bad_root_cracks_are_refused_naming_the_parameter_and_range():
     q_max = max_root_crack_depth_m(PINION, NU)
     assert q_max == pytest.approx(H_C / math.sin(NU), rel=1e-12)  # the tip reaches the centreline
