@@ -25,7 +25,9 @@ section the pit removes from the tooth, tens of micrometres against a tooth mill
 is neglected, and so is the edge profile of the pit.
 
 A missing tooth is :func:`gearlib.physics.mesh_stiffness.mesh_stiffness_revolution` with
-``missing_tooth=True``.
+``missing_tooth=True``. A root crack over part of the width (`gearlib.physics.root_crack`) uses
+the same slices (`parallel_slices_N_per_m`), its cracked slices carrying the cracked tooth's
+stiffness instead of none.
 """
 
 from __future__ import annotations
@@ -151,4 +153,15 @@ def faulty_pair_stiffness(healthy_N_per_m: np.ndarray, path_m: np.ndarray, fault
     else:
         low, high = spall_path_m(fault, geo)
         inside = (s >= low) & (s <= high)
-    return np.where(inside, healthy_N_per_m * (1.0 - fault.width_m / tooth_width_m), healthy_N_per_m)
+    return np.where(inside, parallel_slices_N_per_m(0.0, healthy_N_per_m, fault.width_m, tooth_width_m),
+                    healthy_N_per_m)
+
+
+def parallel_slices_N_per_m(faulty_N_per_m, healthy_N_per_m, fault_width_m: float, tooth_width_m: float):
+    """Stiffness [N/m] of a pair whose tooth is faulty over the width w and whole over L - w.
+
+    The slice method: the slices act in parallel and every potential-energy term is
+    proportional to the width, so the pair is k_faulty w / L + k_healthy (1 - w / L), with
+    k_faulty and k_healthy the pairs of a tooth faulty and whole across the face width L [N/m].
+    """
+    return faulty_N_per_m * (fault_width_m / tooth_width_m) + healthy_N_per_m * (1.0 - fault_width_m / tooth_width_m)
