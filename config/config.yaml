@@ -91,6 +91,12 @@ faults:
     start_radius_mm: 26.5          # r_s, radius of the pit's lower edge: in the dedendum just below the pitch circle
                                    # (r = 27 mm), where pitting starts on a driving pinion
     width_fraction: 0.5            # w_spall / L
+  root_crack:                      # gearlib.physics.root_crack: from the base circle into the tooth (README: The root crack)
+    depth_mm: [0.3, 0.7, 1.1]      # q; allowed up to the centreline (1.58 mm at 70 deg). Assumption: the pitch crack's
+                                   # depths of the default grid, for a crack of the same size at the root
+    angle_deg: 70.0                # nu, to the tooth centreline. Assumption (no measured path for this pair): 20 deg off
+                                   # the normal to the centreline, the README's PEM-against-FE table
+    width_fraction: 1.0            # w / L: through the whole width, where the plane FE checks it
   missing_tooth: {}                # tooth 0 broken off at the root: one severity
 
 # ---- Workflow: the experiment grid, variants, specimens, features and the published dataset ----------

@@ -17,6 +17,12 @@ fem:
   path_samples: 8
   mouth_samples: 6
 
+# One severity of each tooth fault for the fault page (reports/faults.html).
+faults:
+  tip_chip: {depth_mm: [1.8], width_fraction: 0.5}
+  spall: {length_mm: [1.0], start_radius_mm: 26.5, width_fraction: 0.5}
+  root_crack: {depth_mm: [1.1], angle_deg: 70.0, width_fraction: 1.0}
+
 features:
   record_revolutions: 16           # averages N = 1, 4, 16
   record_channels: [acc_y2, acc_housing, dte]

@@ -13,6 +13,9 @@ pinion revolution of a case. The types (:data:`FAULT_TYPES`):
 ``spall``
     :class:`gearlib.physics.tooth_faults.Spall`: severity ``length_mm``, the pit's extent l up the
     profile; ``start_radius_mm`` r_s of its lower edge, ``width_fraction`` w_spall / L.
+``root_crack``
+    :class:`gearlib.physics.root_crack.RootCrack`: severity ``depth_mm``, the crack depth q from
+    the root; ``angle_deg`` nu to the tooth centreline, ``width_fraction`` w / L.
 ``missing_tooth``
     Tooth 0 broken off at the root: one severity, the whole tooth.
 """
@@ -29,12 +32,14 @@ import pandas as pd
 from gearlib.core.parameters import GearPair, Interval, ParameterError
 from gearlib.physics.geometry import mesh_geometry
 from gearlib.physics.mesh_stiffness import StiffnessModel, mesh_stiffness_revolution
+from gearlib.physics.root_crack import RootCrack, check_root_crack
 from gearlib.physics.tooth_faults import Spall, TipChip, check_spall, check_tip_chip, spall_path_m
 
 #: Each fault type's severity key and its unit (None: a fault of one severity).
 FAULT_TYPES: dict[str, tuple[str | None, str]] = {
     "tip_chip": ("depth_mm", "mm"),
     "spall": ("length_mm", "mm"),
+    "root_crack": ("depth_mm", "mm"),
     "missing_tooth": (None, ""),
 }
 
@@ -87,7 +92,7 @@ class FaultCase:
                 "fault_parameters": dict(self.parameters)}
 
 
-def _fault_object(case: FaultCase, gears: GearPair) -> TipChip | Spall | None:
+def _fault_object(case: FaultCase, gears: GearPair) -> TipChip | Spall | RootCrack | None:
     """The tooth_faults object of a case (None for a missing tooth), in SI units."""
     width = case.parameter("width_fraction") * gears.tooth_width_m if case.fault != "missing_tooth" else 0.0
     if case.fault == "tip_chip":
@@ -95,11 +100,14 @@ def _fault_object(case: FaultCase, gears: GearPair) -> TipChip | Spall | None:
     if case.fault == "spall":
         return Spall(start_radius_m=case.parameter("start_radius_mm") * 1e-3, length_m=case.severity * 1e-3,
                      width_m=width)
+    if case.fault == "root_crack":
+        return RootCrack(depth_m=case.severity * 1e-3, angle_rad=math.radians(case.parameter("angle_deg")),
+                         width_m=width)
     return None
 
 
-def _check_case(case: FaultCase, gears: GearPair) -> None:
-    """The geometric limits of a case, refused as ``faults.<type>.<key>`` with the range in mm."""
+def _check_case(case: FaultCase, gears: GearPair, g_reading: str) -> None:
+    """The geometric limits of a case, refused as ``faults.<type>.<key>`` with the range in its unit."""
     geo = mesh_geometry(gears)
     obj = _fault_object(case, gears)
     key = f"faults.{case.fault}"
@@ -108,10 +116,13 @@ def _check_case(case: FaultCase, gears: GearPair) -> None:
             check_tip_chip(obj, geo, gears.tooth_width_m)
         elif isinstance(obj, Spall):
             check_spall(obj, geo, gears.tooth_width_m)
+        elif isinstance(obj, RootCrack):
+            check_root_crack(obj, geo.pinion, gears.tooth_width_m, g_reading)
     except ParameterError as err:
         # the library names SI quantities; the configuration's keys are in mm and fractions of L
         name = _CONFIG_KEYS[err.name]
-        scale, unit = (gears.tooth_width_m, "of the face width L") if name == "width_fraction" else (1e-3, "mm")
+        scale, unit = {"width_fraction": (gears.tooth_width_m, "of the face width L"),
+                       "angle_deg": (math.pi / 180.0, "deg")}.get(name, (1e-3, "mm"))
         a = err.allowed
         allowed = Interval(a.low / scale, a.high / scale, a.low_open, a.high_open)
         reason = err.reason.replace("start_radius_m ", "start_radius_mm ")
@@ -122,7 +133,8 @@ def _check_case(case: FaultCase, gears: GearPair) -> None:
 
 #: The configuration's key of each quantity the tooth_faults checks name.
 _CONFIG_KEYS = {"chip depth_m": "depth_mm", "chip width_m": "width_fraction", "spall start_radius_m": "start_radius_mm",
-                "spall length_m": "length_mm", "spall width_m": "width_fraction"}
+                "spall length_m": "length_mm", "spall width_m": "width_fraction", "root crack depth_m": "depth_mm",
+                "root crack angle_rad": "angle_deg", "root crack width_m": "width_fraction"}
 
 
 def fault_cases(config: dict[str, Any]) -> list[FaultCase]:
@@ -155,7 +167,7 @@ def fault_cases(config: dict[str, Any]) -> list[FaultCase]:
         params = tuple(sorted((k, float(v)) for k, v in settings.items()))
         for severity in sorted(float(s) for s in severities):
             case = FaultCase(fault, severity, unit, params)
-            _check_case(case, gears)
+            _check_case(case, gears, config["crack"]["g_reading"])
             cases.append(case)
     return cases
 
@@ -164,7 +176,7 @@ def fault_stiffness_table(config: dict[str, Any], case: FaultCase) -> pd.DataFra
     """The mesh stiffness over one pinion revolution with ``case`` on pinion tooth 0
     (:func:`gearlib.physics.mesh_stiffness.mesh_stiffness_revolution`, every setting from ``config``)."""
     gears = GearPair.from_config(config)
-    _check_case(case, gears)
+    _check_case(case, gears, config["crack"]["g_reading"])
     return mesh_stiffness_revolution(
         gears, 0.0, math.radians(config["crack"]["angle_deg"]), config["stiffness"]["positions_per_revolution"],
         model=StiffnessModel.from_config(config), missing_tooth=case.fault == "missing_tooth",
@@ -177,7 +189,8 @@ def fault_check(config: dict[str, Any], case: FaultCase, table: pd.DataFrame, he
     The closed forms, from the involute and the path of contact (angle 0: tooth 0 enters contact,
     the path coordinate s = s_A + r_b1 theta): a chip's slices leave contact where the contact
     radius sqrt(r_b1^2 + s^2) reaches r_a - h_chip, until tooth 0 leaves contact at
-    theta_E = (s_E - s_A) / r_b1; a spall's width is out of contact from its lower edge to the
+    theta_E = (s_E - s_A) / r_b1; a root crack's reduced section lies below every load point, so
+    its tooth is softer from entry to exit; a spall's width is out of contact from its lower edge to the
     involute arc length l above it (:func:`gearlib.physics.tooth_faults.spall_path_m`); a missing
     tooth leaves no pair in contact for (2 - epsilon) 2 pi / z1, epsilon the contact ratio.
     Measured on the table: the angles where its mesh stiffness falls below the healthy one's (a
@@ -204,6 +217,10 @@ def fault_check(config: dict[str, Any], case: FaultCase, table: pd.DataFrame, he
         if isinstance(obj, TipChip):
             quantity = "chipped slices out of contact, from / to"
             s_low, s_high = math.sqrt((geo.pinion.tip_radius_m - obj.depth_m) ** 2 - rb ** 2), geo.path_end_m
+        elif isinstance(obj, RootCrack):
+            # the reduced section lies below every load point: softer over the tooth's whole contact
+            quantity = "cracked tooth softer, from / to"
+            s_low, s_high = s_a, geo.path_end_m
         else:
             quantity = "spalled width out of contact, from / to"
             s_low, s_high = spall_path_m(obj, geo)

@@ -31,6 +31,9 @@ FAULT_MODELS = {
                  "width keeps its contact)"),
     "spall": ("a pit over a part of the face width from start_radius_mm up the profile (the slice method: the "
               "spalled slices carry nothing while the contact is in the pit)"),
+    "root_crack": ("a crack from the base circle into the tooth at angle nu to the centreline (the potential energy "
+                   "method with the reduced section of Wu, Zuo and Parey 2008 between the crack's start and point g; "
+                   "over a part of the width, slices)"),
     "missing_tooth": ("tooth 0 broken off at the root: its pair carries nothing, so the mesh has no pair in "
                       "contact for 2 − ε of a pitch, and the gears separate and strike through the backlash"),
 }
@@ -55,7 +58,8 @@ def indicator_table(signals: Mapping[float, pd.DataFrame], meta: Mapping[str, An
 
 def faults_report(cases: Sequence[FaultCase], stiffness: Mapping[str, pd.DataFrame], signals: Mapping[str, pd.DataFrame],
                   healthy_stiffness: pd.DataFrame, healthy_signals: pd.DataFrame, config: Mapping[str, Any],
-                  meta: Mapping[str, Any], channel: str, features: Sequence[str]) -> HtmlReport:
+                  meta: Mapping[str, Any], channel: str, features: Sequence[str],
+                  fem_checks: Mapping[str, pd.DataFrame] | None = None) -> HtmlReport:
     """The fault page.
 
     Parameters
@@ -74,6 +78,9 @@ def faults_report(cases: Sequence[FaultCase], stiffness: Mapping[str, pd.DataFra
         The spectra's channel.
     features : sequence of str
         The indicators tabulated.
+    fem_checks : mapping of str to DataFrame, optional
+        Fault type -> its potential-energy model against the finite-element one across the whole
+        width (``root_crack``: `gearlib.physics.fem.comparison.root_crack_comparison`'s summary).
     """
     z1 = int(meta["teeth_pinion"])
     f_s = float(meta["speed_rpm"]) / 60.0
@@ -94,6 +101,12 @@ def faults_report(cases: Sequence[FaultCase], stiffness: Mapping[str, pd.DataFra
         found = [fault_check(config, c, stiffness[c.name], healthy_stiffness) for c in mine]
         checks += found
         marks = {c.severity: f["predicted_deg"] for c, f in zip(mine, found) if fault != "missing_tooth"}
+        if fem_checks and fault in fem_checks:
+            rep.paragraph("Its independent check: the same tooth by plane finite elements (crack faces frictionless), "
+                          "the crack across the whole width; the largest drop of the cracked pair's stiffness and of "
+                          "the mesh stiffness, and where, by the potential energy method under both readings of "
+                          "point g and by FE.")
+            rep.table(f"fem_{fault}", fem_checks[fault], "Potential energy method against finite elements.")
         rep.figure(f"stiffness_{fault}", fault_stiffness_figure(tables, label, z1, marks,
                                                                 f"{kind.capitalize()}: mesh stiffness against healthy"),
                    "Mesh stiffness with the fault on tooth 0 at each severity against the healthy pair; dashed: "
@@ -127,13 +140,15 @@ def faults_report(cases: Sequence[FaultCase], stiffness: Mapping[str, pd.DataFra
 
 def write_faults_report(html_path: str | Path, stiffness_paths: Sequence[str | Path], signal_paths: Sequence[str | Path],
                         healthy_stiffness_path: str | Path, healthy_signal_path: str | Path, channel: str,
-                        features: Sequence[str], figure_dir: str | Path | None = None) -> Path:
+                        features: Sequence[str], figure_dir: str | Path | None = None,
+                        fem_paths: Mapping[str, str | Path] | None = None) -> Path:
     """Build ``reports/faults.html`` from the fault jobs' files (see :func:`faults_report`); the
-    cases come from each file's metadata."""
+    cases come from each file's metadata, ``fem_paths`` maps a fault type to its FE check."""
     cases = [FaultCase.from_metadata(read_metadata(p)) for p in stiffness_paths]
     stiffness = {c.name: pd.read_parquet(p) for c, p in zip(cases, stiffness_paths)}
     signals = {FaultCase.from_metadata(read_metadata(p)).name: pd.read_parquet(p) for p in signal_paths}
     meta = read_metadata(healthy_signal_path)
     rep = faults_report(cases, stiffness, signals, pd.read_parquet(healthy_stiffness_path),
-                        pd.read_parquet(healthy_signal_path), meta["config"], meta, channel, features)
+                        pd.read_parquet(healthy_signal_path), meta["config"], meta, channel, features,
+                        {k: pd.read_parquet(v) for k, v in (fem_paths or {}).items()})
     return rep.write(html_path, figure_dir)

@@ -22,8 +22,27 @@ rule fault_run:
         "../scripts/fault_run.py"
 
 
+# The root crack's independent check: the potential energy method against plane finite elements on the same
+# tooth at each configured depth, across the whole width (gearlib.physics.fem.comparison.root_crack_comparison).
+rule fault_fem:
+    output:
+        "data/faults/root_crack_fem.parquet",
+    params:
+        config={**physics_config(config), "fem": config["fem"], "operating_point": config["operating_point"]},
+        cases=[c.to_dict() for c in FAULT_CASES.values() if c.fault == "root_crack"],
+    log:
+        "data/logs/faults/root_crack_fem.log",
+    benchmark:
+        "data/benchmarks/faults/root_crack_fem.tsv"
+    conda:
+        "../envs/gearlib.yaml"
+    script:
+        "../scripts/fault_fem.py"
+
+
 rule report_faults:
     input:
+        fem=["data/faults/root_crack_fem.parquet"] if any(c.fault == "root_crack" for c in FAULT_CASES.values()) else [],
         stiffness=expand("data/faults/{case}/stiffness.parquet", case=FAULT_CASES),
         signals=expand("data/faults/{case}/signals.parquet", case=FAULT_CASES),
         healthy_stiffness=stiffness_table(config, "0.0"),

@@ -334,6 +334,16 @@ properties:
           start_radius_mm: {type: number, exclusiveMinimum: 0, description: "radius r_s of the pit's lower edge [mm]"}
           width_fraction: {type: number, exclusiveMinimum: 0, maximum: 1,
                            description: "w_spall / L, the face width the pit covers"}
+      root_crack:
+        type: object
+        additionalProperties: false
+        required: [depth_mm, angle_deg, width_fraction]
+        properties:
+          depth_mm: {type: array, minItems: 1, uniqueItems: true, items: {type: number, exclusiveMinimum: 0},
+                     description: "severities: crack depth q from the root [mm]"}
+          angle_deg: {type: number, exclusiveMinimum: 0, maximum: 90, description: "crack angle nu to the centreline [deg]"}
+          width_fraction: {type: number, exclusiveMinimum: 0, maximum: 1,
+                           description: "w / L, the face width the crack covers"}
       missing_tooth:
         type: object
         additionalProperties: false
