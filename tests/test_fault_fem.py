@@ -17,7 +17,8 @@ from gearlib.core.parameters import GearPair, ParameterError, load_config
 from gearlib.physics.fem.crack import flank_loads, hertz_half_width_m
 from gearlib.physics.fem.settings import FEMError, FEMSettings
 from gearlib.physics.fem.solve import patch_load
-from gearlib.physics.fem.tooth_faults import FaultedSector, flank_end_path_m
+from gearlib.physics.fem.tooth_faults import (FaultedSector, check_positions_m, fault_effect_summary, fault_fem_check,
+                                              flank_end_path_m)
 from gearlib.physics.geometry import mesh_geometry
 from gearlib.physics.mesh_stiffness import hertz_stiffness_N_per_m
 from gearlib.physics.tooth_faults import Spall, TipChip, chip_contact_limit_m, spall_path_m
@@ -119,15 +120,11 @@ def test_the_chip_removes_the_tip_above_r_c(chips, depth_m):
 
 @pytest.fixture(scope="module")
 def chip_tables(chips):
-    tables = {}
-    for h, sector in chips.items():
-        s_c = chip_contact_limit_m(TipChip(h, WIDTH), GEO)
-        tables[h] = sector.compliance(np.linspace(GEO.path_start_m, s_c, 25)[:-1], TORQUE_NM)
-    return tables
+    return {h: sector.compliance(check_positions_m(sector), TORQUE_NM) for h, sector in chips.items()}
 
 
 @pytest.mark.parametrize("depth_m", CHIP_DEPTHS_M)
-def test_below_the_chip_the_tooth_is_as_stiff_as_the_whole_one(chip_tables, depth_m):
+def test_below_the_chip_the_tooth_is_as_stiff_as_the_whole_one(chips, chip_tables, depth_m):
     """The slice method keeps the chipped tooth's stiffness below r_c: the FE agrees away from r_c.
 
     Removing material never stiffens a body under the same load (the healthy body's energy
@@ -151,6 +148,8 @@ def test_below_the_chip_the_tooth_is_as_stiff_as_the_whole_one(chip_tables, dept
     below = r_c - np.hypot(RB1, s) >= float(PINION.h_m(PINION.alpha_at_radius(r_c)))
     assert below.sum() >= 5
     assert rel[below].max() < 0.01
+    summary = fault_effect_summary(chips[depth_m], table)
+    assert summary["below_half_thickness"] == rel[below].max() and summary["loaded"] == rel.max()
     # towards r_c the change grows (the last 0.5 mm of contact radius): the free end comes nearer the load
     near = r_c - np.hypot(RB1, s) < 0.5e-3
     assert near.sum() >= 3 and np.all(np.diff(rel[near]) > 0)
@@ -197,11 +196,7 @@ def test_the_pit_covers_the_spalls_stretch_and_the_spalled_pair_is_zero_over_it(
 
 @pytest.fixture(scope="module")
 def pit_tables(pits):
-    s_1, s_2 = spall_path_m(SPALL, GEO)
-    edges = np.array([-1.5e-3, -6e-4, -3e-4, -1e-4, -2e-5])
-    s = np.sort(np.concatenate([np.linspace(GEO.path_start_m, GEO.path_end_m, 13), s_1 + edges, s_2 - edges,
-                                np.linspace(s_1, s_2, 5)]))
-    return {d: sector.compliance(s, TORQUE_NM) for d, sector in pits.items()}
+    return {d: sector.compliance(check_positions_m(sector), TORQUE_NM) for d, sector in pits.items()}
 
 
 @pytest.mark.parametrize("pit_depth_m", PIT_DEPTHS_M)
@@ -244,6 +239,10 @@ def test_the_pitted_tooth_carries_nothing_in_the_pit_and_loses_little_outside(pi
     assert rel[far].max() < bound
     assert rel[far & (s < s_1)].max() < rel[far & (s > s_2)].min()
     assert rel[near_edge].max() > rel[far].max()
+    summary = fault_effect_summary(pits[pit_depth_m], table)
+    assert summary["section_bound"] == pytest.approx(bound, rel=1e-12)
+    assert summary["away_from_edges"] == rel[far].max() and summary["below_pit"] == rel[far & (s < s_1)].max()
+    assert max(summary["lower_edge"], summary["upper_edge"]) == rel[near_edge].max()
 
 
 def test_a_deeper_pit_softens_the_tooth_more(pit_tables):
@@ -252,6 +251,14 @@ def test_a_deeper_pit_softens_the_tooth_more(pit_tables):
     shallow, deep = (pit_tables[d] for d in PIT_DEPTHS_M)
     loaded = shallow["loaded"].to_numpy()
     assert np.all(deep["relative_difference"].to_numpy()[loaded] > shallow["relative_difference"].to_numpy()[loaded])
+
+
+def test_the_check_reports_the_figures_of_these_tests(chips, chip_tables):
+    """fault_fem_check (the README's command) meshes its own sector: the same figures, bit for bit."""
+    depth = CHIP_DEPTHS_M[0]
+    row = fault_fem_check(GEARS, [TipChip(depth, WIDTH)], [], BORE_M, TORQUE_NM, COARSE).iloc[0]
+    assert row["below_half_thickness"] == fault_effect_summary(chips[depth], chip_tables[depth])["below_half_thickness"]
+    assert row["dofs"] == chips[depth].healthy.basis.N and math.isnan(row["pit_depth_m"])
 
 
 @pytest.mark.parametrize("share", [0.2, 0.75])

@@ -43,7 +43,7 @@ from gearlib.physics.fem.mesh import SlitMesh, chain_builder, form_radius_m, mes
 from gearlib.physics.fem.settings import FEMError, FEMSettings
 from gearlib.physics.fem.solve import ElasticBody, compliances, patch_load
 from gearlib.physics.geometry import MeshGeometry, ToothProfile, mesh_geometry
-from gearlib.physics.tooth_faults import Spall, TipChip, check_spall, check_tip_chip, spall_path_m
+from gearlib.physics.tooth_faults import Spall, TipChip, check_spall, check_tip_chip, chip_contact_limit_m, spall_path_m
 
 PIT_DEPTH_M = 30e-6
 """Default depth d_pit of a spall's pit [m]: tens of micrometres, ten times and more the Hertzian
@@ -188,6 +188,8 @@ class FaultedSector:
     ----------
     healthy, faulted : ElasticBody
         The two bodies, on the same mesh; curve ``loaded_flank`` is tooth 0's right flank.
+    gears, fault, pit_depth_m, geometry
+        As given, and the pair's `MeshGeometry`.
     flank_arcs_m : list of (float, float)
         The stretches of the faulted tooth's loaded flank as involute arc length from the base
         circle, l = (r^2 - r_b1^2) / (2 r_b1) [m].
@@ -201,7 +203,7 @@ class FaultedSector:
 
     def __init__(self, gears: GearPair, fault: TipChip | Spall, bore_radius_m: float, settings: FEMSettings,
                  pit_depth_m: float = PIT_DEPTH_M):
-        self.gears, self.fault = gears, fault
+        self.gears, self.fault, self.pit_depth_m = gears, fault, pit_depth_m
         geo = mesh_geometry(gears)
         self.geometry = geo
         profile = geo.pinion
@@ -378,3 +380,72 @@ def flank_end_path_m(body: ElasticBody, geometry: MeshGeometry) -> np.ndarray:
 
     rolls = [brentq(offset, 0.0, t_hi, args=(th,), xtol=1e-15) for th in theta]
     return np.sort(profile.base_radius_m * np.array(rolls))
+
+
+# ---- the figures of the check ------------------------------------------------------------------
+
+EDGE_OFFSETS_M = (1.5e-3, 6e-4, 3e-4, 1e-4, 2e-5)
+"""Path distances [m] outside each pit edge at which `check_positions_m` loads the tooth."""
+
+
+def check_positions_m(sector: FaultedSector) -> np.ndarray:
+    """Load positions s [m] of the check: a chip's 24 even from s_A up to s_c (excluded); a
+    spall's 13 even over the path, `EDGE_OFFSETS_M` outside each edge and 5 across the stretch."""
+    geo = sector.geometry
+    if isinstance(sector.fault, TipChip):
+        return np.linspace(geo.path_start_m, chip_contact_limit_m(sector.fault, geo), 25)[:-1]
+    s_1, s_2 = spall_path_m(sector.fault, geo)
+    offsets = np.asarray(EDGE_OFFSETS_M)
+    return np.sort(np.concatenate([np.linspace(geo.path_start_m, geo.path_end_m, 13), s_1 - offsets,
+                                   s_2 + offsets, np.linspace(s_1, s_2, 5)]))
+
+
+def fault_effect_summary(sector: FaultedSector, table: pd.DataFrame) -> dict[str, float]:
+    """The largest relative compliance differences C_faulted / C_healthy - 1 [-] of a `compliance` table, by zone.
+
+    TipChip: ``below_half_thickness`` over the contact points at least h(r_c) (the tooth's
+    half-thickness at r_c, ``half_thickness_at_cut_m``) below r_c, and ``loaded`` over all the
+    loaded positions. Spall (an edge zone: patch centre within 2 b of flank arc length of a pit
+    edge): ``away_from_edges``, ``below_pit`` (away from the edges, loads below the pit),
+    ``lower_edge``, ``upper_edge``, and ``section_bound``, (1 - d / cos(alpha_e) / (2 h_e))^-3 - 1,
+    the bending compliance's rise of the thinnest pitted section (at the pit's top, parameter alpha_e).
+    """
+    geo, profile = sector.geometry, sector.geometry.pinion
+    rb = profile.base_radius_m
+    s = table["path_m"].to_numpy()
+    rel = table["relative_difference"].to_numpy()
+    loaded = table["loaded"].to_numpy()
+    if isinstance(sector.fault, TipChip):
+        r_c = profile.tip_radius_m - sector.fault.depth_m
+        h_c = float(profile.h_m(profile.alpha_at_radius(r_c)))
+        below = loaded & (r_c - np.hypot(rb, s) >= h_c)
+        return {"half_thickness_at_cut_m": h_c, "below_half_thickness": float(rel[below].max()),
+                "loaded": float(rel[loaded].max())}
+    s_1, s_2 = spall_path_m(sector.fault, geo)
+    centre = s**2 / (2.0 * rb)
+    b = table["patch_half_width_m"].to_numpy()
+    near = loaded & (np.minimum(np.abs(centre - s_1**2 / (2 * rb)), np.abs(centre - s_2**2 / (2 * rb))) < 2 * b)
+    far = loaded & ~near
+    a_e = float(geo.pinion_alpha(s_2))
+    depth = sector.pit_depth_m
+    return {"away_from_edges": float(rel[far].max()), "below_pit": float(rel[far & (s < s_1)].max()),
+            "lower_edge": float(rel[near & (s < s_1)].max()), "upper_edge": float(rel[near & (s > s_2)].max()),
+            "section_bound": (1.0 - depth / math.cos(a_e) / (2.0 * float(profile.h_m(a_e)))) ** -3 - 1.0}
+
+
+def fault_fem_check(gears: GearPair, faults: list[TipChip | Spall], pit_depths_m: list[float],
+                    bore_radius_m: float, torque_Nm: float, settings: FEMSettings) -> pd.DataFrame:
+    """The figures of the FE check of the slice method: one row per chip, and per spall and pit depth.
+
+    Each fault's sector at `check_positions_m`, summarised by `fault_effect_summary` (columns: the
+    summary's keys, ``fault``, ``pit_depth_m`` (NaN for a chip) and ``dofs`` of the healthy body).
+    """
+    rows = []
+    for fault in faults:
+        for depth in (pit_depths_m if isinstance(fault, Spall) else [math.nan]):
+            sector = FaultedSector(gears, fault, bore_radius_m, settings,
+                                   **({} if math.isnan(depth) else {"pit_depth_m": depth}))
+            table = sector.compliance(check_positions_m(sector), torque_Nm)
+            rows.append({"fault": repr(fault), "pit_depth_m": depth, "dofs": int(sector.healthy.basis.N),
+                         **fault_effect_summary(sector, table)})
+    return pd.DataFrame(rows)
