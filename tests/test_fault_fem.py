@@ -14,9 +14,9 @@ import pytest
 from scipy.integrate import quad
 
 from gearlib.core.parameters import GearPair, ParameterError, load_config
-from gearlib.physics.fem.crack import flank_loads, hertz_half_width_m
+from gearlib.physics.fem.crack import flank_loads, hertz_half_width_m, pinion_body
 from gearlib.physics.fem.settings import FEMError, FEMSettings
-from gearlib.physics.fem.solve import patch_load
+from gearlib.physics.fem.solve import compliances, patch_load
 from gearlib.physics.fem.tooth_faults import (FaultedSector, check_positions_m, fault_effect_summary, fault_fem_check,
                                               flank_end_path_m)
 from gearlib.physics.geometry import mesh_geometry
@@ -67,6 +67,21 @@ def test_the_patch_loads_are_the_crack_models_on_the_whole_flank(chips):
     mine, loaded = chips[CHIP_DEPTHS_M[0]].loads(body, s, b, chips[CHIP_DEPTHS_M[0]].whole_flank_arcs_m)
     assert loaded.all()
     np.testing.assert_allclose(mine, flank_loads(body, GEARS, s, b), rtol=0, atol=1e-15)
+
+
+@pytest.mark.parametrize("fault", [TipChip(CHIP_DEPTHS_M[1], WIDTH), SPALL])
+def test_the_healthy_body_is_the_crack_models_healthy_sector(chips, pits, fault):
+    """The sector with the fault's outline embedded, all its elements kept, against the crack FE's
+    uncracked sector (crack.pinion_body with q = 0, another mesh of the same body), along the path:
+    within 1 %, the FE's validated accuracy (beam theory 0.4 %, Tada-Paris-Irwin < 1 %; README).
+    Measured: 0.17 % for the chip's sector, 0.40 % for the pit's (20 um, elements down to 20 um there)."""
+    sector = chips[fault.depth_m] if isinstance(fault, TipChip) else pits[PIT_DEPTHS_M[0]]
+    s = np.linspace(GEO.path_start_m, GEO.path_end_m, 9)
+    b = hertz_half_width_m(GEARS, GEO, s, TORQUE_NM / RB1)
+    reference = pinion_body(GEARS, 0.0, math.radians(45.0), BORE_M, COARSE)
+    c_ref = compliances(reference, flank_loads(reference, GEARS, s, b), 0.0, 1)["open"]
+    c = compliances(sector.healthy, sector.loads(sector.healthy, s, b, sector.whole_flank_arcs_m)[0], 0.0, 1)["open"]
+    assert np.abs(c / c_ref - 1.0).max() < 0.01
 
 
 # ---- the chipped tip ----------------------------------------------------------------------------

@@ -31,7 +31,8 @@ r_c, or inside the pit) is a contact the faulted tooth cannot carry: its complia
 from __future__ import annotations
 
 import math
-from dataclasses import replace
+from collections.abc import Callable
+from dataclasses import dataclass, replace
 
 import numpy as np
 import pandas as pd
@@ -168,6 +169,75 @@ def _pit_coordinates(profile: ToothProfile, xy: np.ndarray) -> tuple[np.ndarray,
     return rb * (profile.base_half_angle_rad - half_angle), t - half_angle
 
 
+@dataclass
+class _Outline:
+    """What meshing a faulted sector needs: the chain, the embedded curves (`_embedding_builder`), the
+    refined curves and their element size [m], tooth 0's flank pieces kept and removed, the faulted
+    flank's stretches as arc length [m] and ``inside(xy)``: which points (2, n) [m] the fault removes."""
+
+    chain: list
+    embedded: Callable
+    refine: list[str]
+    size_m: float
+    kept: list[str]
+    removed: list[str]
+    flank_arcs_m: list[tuple[float, float]]
+    inside: Callable[[np.ndarray], np.ndarray]
+
+
+def _arc_length_m(radius_m: float, base_radius_m: float) -> float:
+    """Involute arc length (r^2 - r_b^2) / (2 r_b) [m] from the base circle to radius r."""
+    return (radius_m**2 - base_radius_m**2) / (2.0 * base_radius_m)
+
+
+def _chip_outline(profile: ToothProfile, gears: GearPair, bore_radius_m: float, settings: FEMSettings,
+                  chip: TipChip) -> _Outline:
+    """Tooth 0 cut by the arc of radius r_c = r_a - h_chip; removed: tooth 0 above r_c."""
+    r_c = profile.tip_radius_m - chip.depth_m
+    chain = chip_chain(profile, gears, bore_radius_m, settings.teeth_each_side, r_c)
+
+    def embedded(g, end_point):
+        centre = g.addPoint(0.0, 0.0, 0.0)
+        return {"chip_cut": [g.addCircleArc(end_point("flank_kept"), centre, end_point("left_tip"))]}
+
+    def inside(xy):
+        return (np.hypot(*xy) > r_c) & (np.abs(np.arctan2(xy[0], xy[1])) < math.pi / profile.teeth)
+
+    return _Outline(chain, embedded, ["flank_kept", "flank_tip", "chip_cut"], settings.size_flank_m, ["flank_kept"],
+                    ["flank_tip"], [(0.0, _arc_length_m(r_c, profile.base_radius_m))], inside)
+
+
+def _pit_outline(geo: MeshGeometry, gears: GearPair, bore_radius_m: float, settings: FEMSettings, spall: Spall,
+                 pit_depth_m: float) -> _Outline:
+    """Tooth 0's flank with a pit d_pit deep between the spall's rolls; removed: the pit."""
+    profile = geo.pinion
+    rb = profile.base_radius_m
+    s_1, s_2 = spall_path_m(spall, geo)
+    if math.hypot(rb, s_2) >= profile.tip_radius_m - 1e-6:
+        raise ParameterError(f"spall length_m = {spall.length_m} m reaches the tip: the FE pit must end "
+                             "on the flank, at least 1 um below the tip circle")
+    check_range("pit_depth_m", pit_depth_m, 1e-6, 0.1 * float(profile.h_m(profile.alpha_tip_rad)), unit="m",
+                reason="from 1 um to a tenth of the tooth's half-thickness at the tip")
+    a_s, a_e = (float(geo.pinion_alpha(s)) for s in (s_1, s_2))
+    chain = pit_chain(profile, gears, bore_radius_m, settings.teeth_each_side, a_s, a_e)
+    floor = _involute_xy(pit_floor_profile(profile, pit_depth_m), _samples(a_s, a_e, profile, gears))
+
+    def embedded(g, end_point):
+        pts = [g.addPoint(float(x), float(y), 0.0) for x, y in floor.T]
+        return {"pit_edge": [g.addLine(end_point("flank_below_pit"), pts[0]),
+                             g.addLine(pts[-1], end_point("pit_mouth"))],
+                "pit_floor": [g.addSpline(pts)]}
+
+    def inside(xy):
+        depth, foot = _pit_coordinates(profile, xy)
+        return (depth > 0.0) & (depth < pit_depth_m) & (foot > a_s) & (foot < a_e)
+
+    arcs = [(0.0, _arc_length_m(math.hypot(rb, s_1), rb)), (_arc_length_m(math.hypot(rb, s_2), rb), math.inf)]
+    return _Outline(chain, embedded, ["flank_below_pit", "pit_mouth", "flank_above_pit", "pit_edge", "pit_floor"],
+                    min(settings.size_flank_m, pit_depth_m), ["flank_below_pit", "flank_above_pit"], ["pit_mouth"],
+                    arcs, inside)
+
+
 class FaultedSector:
     """The pinion sector healthy and with a fault on tooth 0, meshed once, each body factorised.
 
@@ -182,7 +252,7 @@ class FaultedSector:
     settings : FEMSettings
         Mesh settings (`teeth_each_side`, `size_far_m`, `size_flank_m`).
     pit_depth_m : float
-        d_pit of a spall [m], from 1 um to a tenth of the tooth's tip thickness.
+        d_pit of a spall [m], from 1 um to a tenth of the tooth's half-thickness at the tip.
 
     Attributes
     ----------
@@ -211,74 +281,36 @@ class FaultedSector:
         check_range("stiffness.bore_radius_pinion_m", bore_radius_m, 0.0, 0.9 * profile.root_radius_m,
                     low_open=True, unit="m")
         rb = profile.base_radius_m
-
-        def arc(r):
-            return (r**2 - rb**2) / (2.0 * rb)
-
-        flank = (arc(form_radius_m(profile, gears)), arc(profile.tip_radius_m))
+        flank = (_arc_length_m(form_radius_m(profile, gears), rb), _arc_length_m(profile.tip_radius_m, rb))
         self.whole_flank_arcs_m = [flank]
-        phi_cut = (settings.teeth_each_side + 0.5) * 2.0 * math.pi / profile.teeth
-        start = np.array([[bore_radius_m * math.sin(phi_cut)], [bore_radius_m * math.cos(phi_cut)]])
-        size = settings.size_flank_m
         if isinstance(fault, TipChip):
             check_tip_chip(fault, geo, width)
-            kept_names, removed_names = ["flank_kept"], ["flank_tip"]
-            r_c = profile.tip_radius_m - fault.depth_m
-            chain = chip_chain(profile, gears, bore_radius_m, settings.teeth_each_side, r_c)
-
-            def embedded(g, end_point):
-                centre = g.addPoint(0.0, 0.0, 0.0)
-                return {"chip_cut": [g.addCircleArc(end_point("flank_kept"), centre, end_point("left_tip"))]}
-
-            refine = ["flank_kept", "flank_tip", "chip_cut"]
-            self.flank_arcs_m = [(flank[0], arc(r_c))]
-
-            def removed(xy):
-                return (np.hypot(*xy) > r_c) & (np.abs(np.arctan2(xy[0], xy[1])) < math.pi / profile.teeth)
+            outline = _chip_outline(profile, gears, bore_radius_m, settings, fault)
         elif isinstance(fault, Spall):
             check_spall(fault, geo, width)
-            s_1, s_2 = spall_path_m(fault, geo)
-            if math.hypot(rb, s_2) >= profile.tip_radius_m - 1e-6:
-                raise ParameterError(f"spall length_m = {fault.length_m} m reaches the tip: the FE pit must end "
-                                     "on the flank, at least 1 um below the tip circle")
-            tip_half = float(profile.h_m(profile.alpha_tip_rad))
-            check_range("pit_depth_m", pit_depth_m, 1e-6, 0.1 * tip_half, unit="m",
-                        reason="from 1 um to a tenth of the tooth's half-thickness at the tip")
-            a_s, a_e = (float(geo.pinion_alpha(s)) for s in (s_1, s_2))
-            kept_names, removed_names = ["flank_below_pit", "flank_above_pit"], ["pit_mouth"]
-            chain = pit_chain(profile, gears, bore_radius_m, settings.teeth_each_side, a_s, a_e)
-            floor = _involute_xy(pit_floor_profile(profile, pit_depth_m), _samples(a_s, a_e, profile, gears))
-
-            def embedded(g, end_point):
-                pts = [g.addPoint(float(x), float(y), 0.0) for x, y in floor.T]
-                return {"pit_edge": [g.addLine(end_point("flank_below_pit"), pts[0]),
-                                     g.addLine(pts[-1], end_point("pit_mouth"))],
-                        "pit_floor": [g.addSpline(pts)]}
-
-            refine = ["flank_below_pit", "pit_mouth", "flank_above_pit", "pit_edge", "pit_floor"]
-            size = min(size, pit_depth_m)
-            self.flank_arcs_m = [(flank[0], arc(math.hypot(rb, s_1))), (arc(math.hypot(rb, s_2)), flank[1])]
-
-            def removed(xy):
-                depth, foot = _pit_coordinates(profile, xy)
-                return (depth > 0.0) & (depth < pit_depth_m) & (foot > a_s) & (foot < a_e)
+            outline = _pit_outline(geo, gears, bore_radius_m, settings, fault, pit_depth_m)
         else:
             raise ParameterError(f"fault {fault!r}: a TipChip or a Spall")
         if not math.isclose(fault.width_m, width, rel_tol=1e-12):
             raise ParameterError(f"{type(fault).__name__} width_m = {fault.width_m} m: the plane FE model holds a "
                                  f"fault through the whole face width L = {width} m only")
-        refinements = [(name, size, 0.5e-3) for name in refine]
-        slit = mesh_with_slit(_embedding_builder(chain, start, embedded), settings.size_far_m, refinements)
+        self.flank_arcs_m = [(max(lo, flank[0]), min(hi, flank[1])) for lo, hi in outline.flank_arcs_m]
+        phi_cut = (settings.teeth_each_side + 0.5) * 2.0 * math.pi / profile.teeth
+        start = np.array([[bore_radius_m * math.sin(phi_cut)], [bore_radius_m * math.cos(phi_cut)]])
+        refinements = [(name, outline.size_m, 0.5e-3) for name in outline.refine]
+        build = _embedding_builder(outline.chain, start, outline.embedded)
+        slit = mesh_with_slit(build, settings.size_far_m, refinements)
         slit.curves["fixed"] = np.union1d(slit.curves["bore"], slit.curves["cut"])
-        slit.curves["loaded_flank"] = np.unique(np.concatenate([slit.curves[n] for n in kept_names + removed_names]))
+        whole_flank = outline.kept + outline.removed
+        slit.curves["loaded_flank"] = np.unique(np.concatenate([slit.curves[n] for n in whole_flank]))
         centroids = slit.points[:, slit.triangles].mean(axis=1)
-        gone = removed(centroids)
+        gone = outline.inside(centroids)
         e1 = slit.points[:, slit.triangles[1]] - slit.points[:, slit.triangles[0]]
         e2 = slit.points[:, slit.triangles[2]] - slit.points[:, slit.triangles[0]]
         self.removed_triangles = gone
         self.removed_area_m2 = float(0.5 * np.sum((e1[0] * e2[1] - e1[1] * e2[0])[gone]))
         faulted = _without_triangles(slit, gone)
-        faulted.curves["loaded_flank"] = np.unique(np.concatenate([faulted.curves[n] for n in kept_names]))
+        faulted.curves["loaded_flank"] = np.unique(np.concatenate([faulted.curves[n] for n in outline.kept]))
         E, nu = gears.youngs_modulus_Pa, gears.poisson_ratio
         self.healthy = ElasticBody(slit, E, nu, width, ["fixed"])
         self.faulted = ElasticBody(faulted, E, nu, width, ["fixed"])
