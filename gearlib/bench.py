@@ -26,7 +26,8 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from gearlib.core.io import write_parquet
-from gearlib.core.parameters import System, load_config, variant_config
+from gearlib.core.parameters import System, load_config
+from gearlib.core.variants import variant_config
 from gearlib.dynamics import _kernels
 from gearlib.dynamics.model import DOF_NAMES, N_DOF, build_model
 from gearlib.dynamics.simulate import integrate, simulate, step_for_output

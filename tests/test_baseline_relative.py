@@ -19,7 +19,8 @@ from gearlib.dynamics import variation
 from gearlib.signals.windows import hunting_phase, recorded_duration_s, window_starts
 from gearlib.signals.features import baseline_window
 from gearlib.physics.stiffness_table import stiffness_table_from_config
-from gearlib.core.parameters import load_config, variant_config
+from gearlib.core.parameters import load_config
+from gearlib.core.variants import variant_config
 
 SPEED, TORQUE, SPECIMEN = 1500.0, 40.0, 0
 

@@ -4,7 +4,8 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from gearlib.core.parameters import ParameterError, load_config, variant_config
+from gearlib.core.parameters import ParameterError, load_config
+from gearlib.core.variants import variant_config
 from gearlib.ml import detection
 from gearlib.ml.crack_models import (crack_model_band, crack_model_markdown, crack_model_transfer,
                                      cross_model_detections, transfer_pairs, variant_crack_models)

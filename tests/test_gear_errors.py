@@ -15,7 +15,8 @@ import pytest
 
 from gearlib.physics import gear_errors as ge
 from gearlib.physics.stiffness_table import stiffness_table_from_config
-from gearlib.core.parameters import GearPair, ParameterError, System, load_config, variant_config
+from gearlib.core.parameters import GearPair, ParameterError, System, load_config
+from gearlib.core.variants import variant_config
 from gearlib.dynamics.simulate import simulate
 from gearlib.signals.spectrum import amplitude_spectrum, order_amplitudes
 

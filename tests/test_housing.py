@@ -5,7 +5,8 @@ import pytest
 
 from gearlib.sensors import housing
 from gearlib.physics.stiffness_table import stiffness_table_from_config
-from gearlib.core.parameters import ParameterError, System, load_config, variant_config
+from gearlib.core.parameters import ParameterError, System, load_config
+from gearlib.core.variants import variant_config
 from gearlib.sensors.path import HousingPath, Resonance, sensor_config
 from gearlib.dynamics.simulate import OVERSAMPLE, simulate
 

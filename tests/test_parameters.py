@@ -19,8 +19,8 @@ from gearlib.core.parameters import (
     load_config,
     load_torque_Nm,
     validate_config,
-    variant_config,
 )
+from gearlib.core.variants import variant_config
 
 ROOT = Path(__file__).resolve().parents[1]
 SCHEMAS = ROOT / "workflow" / "schemas"

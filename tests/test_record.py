@@ -10,7 +10,8 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from gearlib.core.parameters import ParameterError, load_config, variant_config
+from gearlib.core.parameters import ParameterError, load_config
+from gearlib.core.variants import variant_config
 from gearlib.dynamics.record import full_record, period_samples, simulate_record
 from gearlib.dynamics.variation import simulate_specimen
 from gearlib.physics.stiffness_table import stiffness_table_from_config

@@ -11,7 +11,8 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from gearlib.core.parameters import ParameterError, load_config, variant_config
+from gearlib.core.parameters import ParameterError, load_config
+from gearlib.core.variants import variant_config
 from gearlib.core.seeds import noise_rng
 from gearlib.data.runs import baseline_record, labels, run_tables
 from gearlib.dynamics.variation import simulate_specimen

@@ -2,7 +2,8 @@
 
 import pytest
 
-from gearlib.core.parameters import ParameterError, load_config, variant_config
+from gearlib.core.parameters import ParameterError, load_config
+from gearlib.core.variants import variant_config
 from gearlib.sensors.path import Adc, Resonance, SensorPath, sensor_config
 
 

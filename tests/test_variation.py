@@ -9,7 +9,8 @@ import pytest
 
 from gearlib.dynamics import variation
 from gearlib.physics.stiffness_table import stiffness_table_from_config
-from gearlib.core.parameters import ParameterError, System, load_config, variant_config
+from gearlib.core.parameters import ParameterError, System, load_config
+from gearlib.core.variants import variant_config
 
 AMPLITUDES = dict(stiffness_scatter_rel=0.05, damping_scatter_rel=0.1, torque_scatter_rel=0.02)
 

@@ -52,9 +52,9 @@ def snakemake(cwd: Path, *args: str, check: bool = True) -> subprocess.Completed
 def test_config():
     with open(ROOT / "config" / "test.yaml") as fh:
         override = yaml.safe_load(fh)
-    from gearlib.core.parameters import _merge, load_config
+    from gearlib.core.parameters import load_config, merge_config
 
-    return _merge(load_config(), override)
+    return merge_config(load_config(), override)
 
 
 @pytest.fixture(scope="module")
@@ -67,13 +67,13 @@ def run(tmp_path_factory):
 
 def test_every_default_target_is_made(run):
     for target in ("data/dataset/datapackage.json", "data/benchmark/summary.md", "reports/paper.html",
-                   "reports/dataset.html", "reports/benchmark.html"):
+                   "reports/dataset.html", "reports/benchmark.html", "reports/faults.html"):
         assert (run / target).stat().st_size > 0, target
 
 
 def noise_levels_of(config):
     """Each variant's noise-level labels (gearlib.signals.noise.noise_model of its configuration)."""
-    from gearlib.core.parameters import variant_config
+    from gearlib.core.variants import variant_config
     from gearlib.signals.noise import noise_model
 
     return {v: [lv.label for lv in noise_model(variant_config(config, v)).levels] for v in config["variants"]}
@@ -84,7 +84,7 @@ def test_dataset_is_complete_and_finite(run, test_config):
     n_runs = (len(test_config["variants"]) * len(grid["crack_depth_mm"]) * len(grid["input_torque_Nm"])
               * len(grid["speed_rpm"]) * test_config["specimens"]["count"])
     features = pd.read_parquet(run / "data/dataset/features.parquet")
-    from gearlib.core.parameters import variant_config
+    from gearlib.core.variants import variant_config
     from gearlib.sensors.path import sensor_config
 
     # 8 channels, and acc_housing where the variant's sensor path has the housing
@@ -114,7 +114,7 @@ def test_dataset_is_complete_and_finite(run, test_config):
     assert runs.groupby("specimen")["applied_input_torque_Nm"].nunique().gt(1).all()  # per run
     # each variant's errors model, drawn once per specimen: the same sizes at every grid point (the
     # static transmission error itself is weighted by each crack depth's stiffness)
-    from gearlib.core.parameters import variant_config
+    from gearlib.core.variants import variant_config
 
     for variant, rows in runs.groupby("variant"):
         assert set(rows["errors_model"]) == {variant_config(test_config, variant)["errors"]["model"]}
@@ -317,7 +317,7 @@ def test_variant_schema_checks_the_variant_sections(test_config):
     from snakemake.utils import validate
     from snakemake_interface_common.exceptions import WorkflowError
 
-    from gearlib.core.parameters import variant_config
+    from gearlib.core.variants import variant_config
 
     for name in test_config["variants"]:
         validate(variant_config(test_config, name), str(VARIANT_SCHEMA))
@@ -340,6 +340,8 @@ def test_variant_schema_checks_the_variant_sections(test_config):
         ({"variants": ["idealised", "perfect"]}, "variant = 'perfect' is not one of the variants"),
         ({"variants": ["idealised", "realistic"], "benchmark": {"classifier_variant": "perfect"}},
          "benchmark.classifier_variant = 'perfect' must be one of variants"),
+        ({"faults": {"spall": {"length_mm": [0.5, 2.5]}}},
+         "faults.spall.length_mm = 2.5 is outside the allowed range (0, 2.16777] mm"),
     ],
 )
 def test_bad_config_stops_the_run_before_any_job(tmp_path, override, message):
@@ -376,3 +378,23 @@ def test_reports_of_the_tiny_run_hold_every_figure_and_table(run, page, kind):
         assert f'id="table-{name}"' in html_page, name
     assert len(re.findall(r'src="data:image/png;base64,', html_page)) == len(figures)
     assert not re.search(r"""(src|href)\s*=\s*["']?(https?:|//)""", html_page)
+
+
+def test_the_fault_page_of_the_tiny_run_holds_each_configured_fault(run, test_config):
+    """reports/faults.html from the pipeline's own fault jobs: per configured fault type its two
+    figures, its indicators and its check within one table step; the root crack's FE table."""
+    import re
+
+    from gearlib.physics.faults import fault_cases
+
+    html_page = (run / "reports/faults.html").read_text()
+    kinds = {c.fault for c in fault_cases(test_config)}
+    assert kinds == {"tip_chip", "spall", "root_crack", "missing_tooth"}
+    for kind in kinds:
+        for name in (f"stiffness_{kind}", f"spectrum_{kind}"):
+            assert f'id="fig-{name}"' in html_page and (run / f"reports/figures/faults/{name}.png").stat().st_size
+        assert f'id="table-indicators_{kind}"' in html_page
+    assert 'id="table-fem_root_crack"' in html_page and 'id="table-checks"' in html_page
+    assert len(re.findall(r'src="data:image/png;base64,', html_page)) == 2 * len(kinds)
+    fem = pd.read_parquet(run / "data/faults/root_crack_fem.parquet")
+    assert set(fem["model"]) == {"pem:half_thickness", "pem:crack_tip", "fem"} and (fem["max_pair_drop_pct"] > 0).all()

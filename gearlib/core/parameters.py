@@ -3,7 +3,7 @@
 Every quantity is in SI units; the paper's symbol is given in each field's description.
 ``load_config`` reads ``config/config.yaml`` (or a user file laid over it) and checks it against
 the workflow's JSON Schema (``workflow/schemas/config.schema.yaml``), so the library, the command
-line and the workflow refuse the same values; ``variant_config`` lays a dataset variant over it
+line and the workflow refuse the same values; `gearlib.core.variants.variant_config` lays a dataset variant over it
 and checks that against the variant schema too. The schemas hold no defaults: ``config.yaml``
 is the one place of them. The ``from_config`` constructors turn the relevant section into
 validated parameters; the dataclasses hold no defaults of their own, so the configuration stays
@@ -81,12 +81,12 @@ def _default_config_path() -> Path:
     return Path(__file__).resolve().parents[2] / "config" / "config.yaml"
 
 
-def _merge(base: dict, override: dict) -> dict:
+def merge_config(base: dict, override: dict) -> dict:
     """Recursively lay ``override`` over ``base`` (mappings merge, everything else replaces)."""
     out = copy.deepcopy(base)
     for key, value in override.items():
         if isinstance(value, dict) and isinstance(out.get(key), dict):
-            out[key] = _merge(out[key], value)
+            out[key] = merge_config(out[key], value)
         else:
             out[key] = copy.deepcopy(value)
     return out
@@ -122,7 +122,7 @@ def load_config(path: str | Path | None = None) -> dict[str, Any]:
             user = yaml.safe_load(fh) or {}
         if not isinstance(user, dict):
             raise ParameterError(f"config file {str(path)!r} must hold a mapping of sections")
-        config = _merge(config, user)
+        config = merge_config(config, user)
     validate_config(config)
     return config
 
@@ -155,7 +155,7 @@ def validate_config(config: dict[str, Any], variant: bool = False) -> None:
         A merged configuration (:func:`load_config`, or the workflow's ``config``).
     variant : bool
         Also check the sections of a dataset variant (``variant``, ``purpose``, ``errors``,
-        ``sensor``, ``baseline``) against ``variant.schema.yaml`` (:func:`variant_config`).
+        ``sensor``, ``baseline``) against ``variant.schema.yaml`` (:func:`gearlib.core.variants.variant_config`).
 
     Raises
     ------
@@ -195,78 +195,6 @@ def _schema_error(error: ValidationError) -> ParameterError:
         return ParameterError(f"{listed} {'is' if len(missing) == 1 else 'are'} missing", name=missing[0])
     key = "the key " if "propertyNames" in error.absolute_schema_path else ""  # a key of the mapping at path is wrong
     return ParameterError(f"{at}: {key}{error.message}", name=path or None)
-
-
-def _default_variants_dir() -> Path:
-    """The packaged variant files (wheel install) or the repository's ``config/variants``."""
-    packaged = Path(__file__).with_name("variants")
-    if packaged.is_dir():
-        return packaged
-    return Path(__file__).resolve().parents[2] / "config" / "variants"
-
-
-def variant_config(config: dict[str, Any], name: str, directory: str | Path | None = None) -> dict[str, Any]:
-    """The configuration with dataset variant ``name`` laid over it.
-
-    A variant (``config/variants/<name>.yaml``) holds only the sections that differ between the
-    datasets of one run: all of its own (``purpose``, ``errors``, ``sensor``, ``baseline``, which
-    ``config/config.yaml`` does not hold), and any other section it changes; the sections it
-    omits are the configuration's. A variant that ``extends: <other>`` holds only what differs
-    from that other variant: its sections are laid over the other's (which may extend a third).
-    The result also records its name under ``variant``, and is checked against both schemas
-    (:func:`validate_config`). Library functions take this merged configuration; nothing else
-    reads variant files.
-
-    Parameters
-    ----------
-    config : dict
-        The configuration (:func:`load_config`).
-    name : str
-        The variant's name, the stem of its file.
-    directory : str or Path, optional
-        Folder of the variant files; default the repository's (or the installed package's)
-        ``config/variants``.
-
-    Returns
-    -------
-    dict
-        A new merged configuration (``config`` is left unchanged).
-
-    Raises
-    ------
-    ParameterError
-        If no file of that name exists (the message lists the allowed names), it does not hold
-        a mapping of sections, it extends an unknown variant or itself (through others), or the
-        merged configuration breaks a schema (the message names the variant and the key).
-    """
-    folder = Path(directory) if directory is not None else _default_variants_dir()
-    merged = {**_merge(config, _variant_sections(folder, name, ())), "variant": name}
-    try:
-        validate_config(merged, variant=True)
-    except ParameterError as err:
-        raise ParameterError(f"variant {name!r}: {err}", name=err.name, value=err.value,
-                             allowed=err.allowed) from None
-    return merged
-
-
-def _variant_sections(folder: Path, name: str, chain: tuple[str, ...]) -> dict[str, Any]:
-    """The sections of variant ``name`` in ``folder``, those of the variant it ``extends`` beneath
-    its own (``chain``: the variants that extend it, to refuse a cycle)."""
-    allowed = sorted(p.stem for p in folder.glob("*.yaml"))
-    if not isinstance(name, str) or name not in allowed:
-        key = f"variant {chain[-1]!r}: extends" if chain else "variant"
-        raise ParameterError(f"{key} = {name!r} is not one of the variants {allowed} (files in {folder})")
-    if name in chain:
-        raise ParameterError(f"variant {chain[0]!r} extends itself: {' -> '.join(chain + (name,))}")
-    with open(folder / f"{name}.yaml") as fh:
-        sections = yaml.safe_load(fh) or {}
-    if not isinstance(sections, dict) or "variant" in sections:
-        raise ParameterError(f"variant file {str(folder / f'{name}.yaml')!r} must hold a mapping of "
-                             "sections (and no 'variant' key: the file name is the variant's name)")
-    parent = sections.pop("extends", None)
-    if parent is None:
-        return sections
-    return _merge(_variant_sections(folder, parent, chain + (name,)), sections)
 
 
 def check_range(

@@ -147,7 +147,7 @@ def specimen_of(config: dict[str, Any], specimen: int) -> Specimen:
     Parameters
     ----------
     config : dict
-        A variant's configuration (:func:`gearlib.core.parameters.variant_config`).
+        A variant's configuration (:func:`gearlib.core.variants.variant_config`).
     specimen : int
         Specimen index.
 
@@ -165,7 +165,7 @@ def specimen_of(config: dict[str, Any], specimen: int) -> Specimen:
     errors = config.get("errors")
     if errors is None:
         raise ParameterError("the configuration has no errors section: lay a variant over it "
-                             "(gearlib.core.parameters.variant_config)")
+                             "(gearlib.core.variants.variant_config)")
     stiffness, damping = draw_shaft_factors(specimen_seed(config["seed"], specimen, SHAFT_PART),
                                             s["stiffness_scatter_rel"], s["damping_scatter_rel"])
     drawn = draw_errors(specimen_seed(config["seed"], specimen, ERRORS_PART), errors, GearPair.from_config(config))
@@ -217,7 +217,7 @@ def simulate_specimen(
     Parameters
     ----------
     config : dict
-        A variant's configuration (:func:`gearlib.core.parameters.variant_config`): the physics
+        A variant's configuration (:func:`gearlib.core.variants.variant_config`): the physics
         sections, ``seed``, ``specimens``, ``errors`` and ``variant``.
     stiffness_table : pandas.DataFrame
         Mesh stiffness over one pinion revolution for this crack depth.

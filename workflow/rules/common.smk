@@ -7,7 +7,8 @@ from snakemake.utils import Paramspace
 from gearlib.signals.windows import record_spans_s, window_starts
 from gearlib.core.channels import DEFAULT_CHANNELS
 from gearlib.sensors.housing import check_resonances
-from gearlib.core.parameters import ParameterError, variant_config
+from gearlib.core.parameters import ParameterError
+from gearlib.core.variants import variant_config
 from gearlib.sensors.path import sensor_config
 from gearlib.physics.faults import fault_cases
 from gearlib.physics.stiffness_table import crack_model_config, crack_model_name

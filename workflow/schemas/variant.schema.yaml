@@ -1,7 +1,7 @@
 $schema: "https://json-schema.org/draft/2020-12/schema"
 description: >
   The sections of a dataset variant (config/variants/<name>.yaml), checked on the configuration
-  with the variant laid over it (gearlib.core.parameters.variant_config). No defaults: a variant
+  with the variant laid over it (gearlib.core.variants.variant_config). No defaults: a variant
   states every key of its own sections (config/config.yaml holds none of them); any other section
   it omits is the configuration's, checked by config.schema.yaml.
 type: object

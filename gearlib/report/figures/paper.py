@@ -197,7 +197,7 @@ def time_response_figure(
         for a in ax[row]:
             a.set_ylabel(channel_label(channel), fontsize=7)
             a.grid(alpha=0.3)
-        ax[row, 0].set_title(label(q), loc="left", fontsize=9)
+        ax[row, 0].set_title(depth_label(q), loc="left", fontsize=9)
     for col, unit in enumerate(("s", "ms", "s", "ms")):
         ax[-1, col].set_xlabel(f"time t [{unit}]")
     ax[0, 0].set_title("response", fontsize=9)
