@@ -39,6 +39,10 @@ FAULT_MODELS = {
 }
 
 
+#: Below this an indicator of the noise-free healthy run is round-off (the units of each indicator).
+ROUND_OFF = 1e-9
+
+
 def indicator_table(signals: Mapping[float, pd.DataFrame], meta: Mapping[str, Any], channels: Sequence[str],
                     features: Sequence[str]) -> pd.DataFrame:
     """``features`` of each record (severity -> signal; 0 healthy) and channel, and their change
@@ -122,11 +126,17 @@ def faults_report(cases: Sequence[FaultCase], stiffness: Mapping[str, pd.DataFra
         runs = {0.0: healthy_signals, **{c.severity: signals[c.name] for c in mine}}
         table = indicator_table(runs, meta, [channel, "dte"], features)
         at = table[table["severity"] == worst.severity]
-        change = at[[f"{f}_change" for f in features]].abs().max()
+        healthy = table[table["severity"] == 0.0]
+        # a noise-free run of perfect gears leaves some indicators (SER) at round-off when healthy: their
+        # ratio to it measures the round-off, not the fault
+        floor = [f for f in features if healthy[f].abs().max() < ROUND_OFF]
+        change = at[[f"{f}_change" for f in features if f not in floor]].abs().max()
         top = change.sort_values(ascending=False).index[:3]
         rep.paragraph(f"At {worst.label} the indicators that react most (largest change against healthy over "
                       f"{channel} and dte): " + ", ".join(f"{t[:-len('_change')]} {change[t]:.3g}" for t in top)
-                      + " (the size of the relative change; 1 = doubled).")
+                      + " (the size of the relative change; 1 = doubled)"
+                      + (f"; {', '.join(floor)} of the healthy run at round-off (below {ROUND_OFF:g}: no sensor "
+                         "noise, perfect gears), so its change is no measure" if floor else "") + ".")
         rep.table(f"indicators_{fault}", table, f"Condition indicators of {channel} and dte at each severity (0: "
                   "healthy) and their change relative to healthy.")
     rep.heading("The checks")

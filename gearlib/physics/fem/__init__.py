@@ -46,6 +46,7 @@ on the normal forces; stuck faces by a shrinking set of tangentially tied pairs)
 Modules: `settings` (`FEMSettings`, `FEMError`), `mesh` (gmsh meshes with the slit, the sector's
 outline and fillet), `solve` (`ElasticBody`, the crack-face contact, compliances, patch loads),
 `crack` (the cracked pinion sector, `crack_compliance`, dC from a configuration) and
-`comparison` (`pem_fem_comparison`, the PEM against FE). gmsh and scikit-fem are imported
+`comparison` (`pem_fem_comparison`, the PEM against FE), and `tooth_faults` (the chipped tip and the
+spall through the width: the faulted sector against the healthy one on one mesh). gmsh and scikit-fem are imported
 where they are used, at the first mesh and the first body.
 """
