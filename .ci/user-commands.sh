@@ -39,7 +39,7 @@ python3.11 -m venv .venv && . .venv/bin/activate && pip install -q -e . || exit 
 # "Two commands": the first one, on the tiny grid; then the report command that follows it
 run snakemake --cores 2 --configfile config/test.yaml
 run snakemake --report reports/workflow-report.html
-for f in paper dataset benchmark workflow-report; do run test -s "reports/$f.html"; done
+for f in paper dataset benchmark faults workflow-report; do run test -s "reports/$f.html"; done
 
 # "The workflow": a target of the finished run, and the style check
 run snakemake --cores 2 --configfile config/test.yaml data/dataset/datapackage.json

@@ -116,3 +116,13 @@ def test_the_fault_page_holds_each_faults_figures_checks_and_indicators(config, 
     # a missing tooth strikes: its acceleration's kurtosis rises above the healthy run's
     mt = rep.tables["indicators_missing_tooth"].query("channel == 'acc_y2'").set_index("severity")
     assert mt.loc[1.0, "kurtosis"] > mt.loc[0.0, "kurtosis"]
+
+
+def test_every_fault_type_has_its_figures_captions():
+    """Snakemake's report needs a caption file for every figure of the fault page (rule report_faults)."""
+    from pathlib import Path
+
+    captions = Path(__file__).resolve().parents[1] / "workflow" / "report"
+    for kind in FAULT_TYPES:
+        for what in ("stiffness", "spectrum"):
+            assert (captions / f"faults_{what}_{kind}.rst").is_file(), (what, kind)
