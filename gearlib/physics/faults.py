@@ -119,6 +119,8 @@ def _check_case(case: FaultCase, gears: GearPair, g_reading: str) -> None:
         elif isinstance(obj, RootCrack):
             check_root_crack(obj, geo.pinion, gears.tooth_width_m, g_reading)
     except ParameterError as err:
+        if err.name not in _CONFIG_KEYS or err.allowed is None or None in (err.allowed.low, err.allowed.high):
+            raise ParameterError(f"{key}: {err}") from None
         # the library names SI quantities; the configuration's keys are in mm and fractions of L
         name = _CONFIG_KEYS[err.name]
         scale, unit = {"width_fraction": (gears.tooth_width_m, "of the face width L"),
