@@ -7,7 +7,6 @@ for the refusals.
 """
 
 import copy
-import math
 
 import numpy as np
 import pandas as pd
@@ -88,6 +87,21 @@ def test_files_record_the_fault_and_a_missing_tooth_run_stays_finite(config, tmp
     assert np.isfinite(pd.read_parquet(s).to_numpy(float)).all()
     with pytest.raises(ParameterError, match="crack_depth_m must be 0"):
         write_stiffness_table(tmp_path / "x.parquet", 0.5e-3, cfg, fault=case)
+    with pytest.raises(ParameterError, match="crack_depth_m must be 0"):
+        write_simulation(tmp_path / "y.parquet", 0.5e-3, 40.0, 1000.0, 0.06, config_path=cfg, progress=False, fault=case)
+    assert not (tmp_path / "x.parquet").exists() and not (tmp_path / "y.parquet").exists()
+
+
+def test_a_crack_beside_a_fault_is_refused_before_the_finite_elements(config, tmp_path, monkeypatch):
+    from gearlib.physics import stiffness_table
+
+    def no_fem(*args, **kwargs):
+        raise AssertionError("the finite-element crack was computed before the refusal")
+
+    monkeypatch.setattr(stiffness_table, "added_compliance_from_config", no_fem)
+    case = fault_cases(config)[0]
+    with pytest.raises(ParameterError, match="crack_depth_m must be 0"):
+        write_stiffness_table(tmp_path / "x.parquet", 0.5e-3, None, method="fem", fault=case)
     assert not (tmp_path / "x.parquet").exists()
 
 

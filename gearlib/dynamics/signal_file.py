@@ -11,9 +11,9 @@ import pandas as pd
 
 from gearlib.core.channels import channel_unit
 from gearlib.core.io import write_parquet
-from gearlib.core.parameters import ParameterError, System, load_config, load_torque_Nm
+from gearlib.core.parameters import System, load_config, load_torque_Nm
 from gearlib.dynamics.simulate import check_operating_point, simulate
-from gearlib.physics.faults import FaultCase, fault_stiffness_table
+from gearlib.physics.faults import FaultCase
 from gearlib.physics.stiffness_table import stiffness_table_from_config
 from gearlib.sensors.path import sensor_config
 
@@ -48,7 +48,8 @@ def write_simulation(
         Show a progress bar.
     fault : FaultCase, optional
         A tooth fault besides the pitch crack (`gearlib.physics.faults`; ``crack_depth_m`` must
-        then be 0): the mesh stiffness is :func:`gearlib.physics.faults.fault_stiffness_table`.
+        then be 0): the mesh stiffness is :func:`gearlib.physics.faults.fault_stiffness_table`
+        (through :func:`gearlib.physics.stiffness_table.stiffness_table_from_config`).
 
     Returns
     -------
@@ -64,10 +65,7 @@ def write_simulation(
     safety = float(sim["step_safety"])
     # the operating point is checked before the stiffness table is computed
     check_operating_point(input_torque_Nm, speed_rpm, duration_s, fs, transient, safety)
-    if fault is not None and crack_depth_m != 0.0:
-        raise ParameterError(f"tooth 0 has one fault: with a {fault.fault}, crack_depth_m must be 0, got {crack_depth_m!r}")
-    table = (stiffness_table_from_config(config, crack_depth_m) if fault is None
-             else fault_stiffness_table(config, fault))
+    table = stiffness_table_from_config(config, crack_depth_m, fault=fault)
     df = simulate(system, table["mesh_stiffness_N_per_m"].to_numpy(), input_torque_Nm, speed_rpm,
                   duration_s, fs, transient, step_safety=safety, progress=progress, sensor=sensor_config(config))
     metadata = signal_metadata(df, system, config, crack_depth_m, input_torque_Nm, speed_rpm, fs, transient,

@@ -33,7 +33,8 @@ from gearlib.core.parameters import GearPair, Interval, ParameterError
 from gearlib.physics.geometry import mesh_geometry
 from gearlib.physics.mesh_stiffness import StiffnessModel, mesh_stiffness_revolution
 from gearlib.physics.root_crack import RootCrack, check_root_crack
-from gearlib.physics.tooth_faults import Spall, TipChip, check_spall, check_tip_chip, spall_path_m
+from gearlib.physics.tooth_faults import (Spall, TipChip, check_spall, check_tip_chip, chip_contact_limit_m,
+                                         spall_path_m)
 
 #: Each fault type's severity key and its unit (None: a fault of one severity).
 FAULT_TYPES: dict[str, tuple[str | None, str]] = {
@@ -174,6 +175,12 @@ def fault_cases(config: dict[str, Any]) -> list[FaultCase]:
     return cases
 
 
+def check_one_fault(crack_depth_m: float, case: FaultCase | None) -> None:
+    """Tooth 0 carries one fault: with a ``case``, the pitch crack's depth q [m] must be 0."""
+    if case is not None and crack_depth_m != 0.0:
+        raise ParameterError(f"tooth 0 has one fault: with a {case.fault}, crack_depth_m must be 0, got {crack_depth_m!r}")
+
+
 def fault_stiffness_table(config: dict[str, Any], case: FaultCase) -> pd.DataFrame:
     """The mesh stiffness over one pinion revolution with ``case`` on pinion tooth 0
     (:func:`gearlib.physics.mesh_stiffness.mesh_stiffness_revolution`, every setting from ``config``)."""
@@ -218,7 +225,7 @@ def fault_check(config: dict[str, Any], case: FaultCase, table: pd.DataFrame, he
         obj = _fault_object(case, gears)
         if isinstance(obj, TipChip):
             quantity = "chipped slices out of contact, from / to"
-            s_low, s_high = math.sqrt((geo.pinion.tip_radius_m - obj.depth_m) ** 2 - rb ** 2), geo.path_end_m
+            s_low, s_high = chip_contact_limit_m(obj, geo), geo.path_end_m
         elif isinstance(obj, RootCrack):
             # the reduced section lies below every load point: softer over the tooth's whole contact
             quantity = "cracked tooth softer, from / to"

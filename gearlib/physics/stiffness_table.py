@@ -19,7 +19,7 @@ import pandas as pd
 from gearlib.core.io import write_parquet
 from gearlib.core.parameters import GearPair, ParameterError, check_range, load_config
 from gearlib.physics.crack import pitch_crack
-from gearlib.physics.faults import FaultCase, fault_stiffness_table
+from gearlib.physics.faults import FaultCase, check_one_fault, fault_stiffness_table
 from gearlib.physics.fem.crack import added_compliance_from_config, added_compliance_interpolant
 from gearlib.physics.geometry import mesh_geometry
 from gearlib.physics.mesh_stiffness import StiffnessModel, mean_mesh_stiffness_N_per_m, mesh_stiffness_revolution
@@ -85,7 +85,8 @@ def _from_config(config: dict[str, Any], crack_depth_m: float, added_compliance=
     return df, gears, model, angle
 
 
-def stiffness_table_from_config(config: dict[str, Any], crack_depth_m: float, added_compliance=None) -> pd.DataFrame:
+def stiffness_table_from_config(config: dict[str, Any], crack_depth_m: float, added_compliance=None,
+                                fault: FaultCase | None = None) -> pd.DataFrame:
     """`mesh_stiffness_revolution` with every setting taken from a configuration.
 
     Parameters
@@ -96,7 +97,13 @@ def stiffness_table_from_config(config: dict[str, Any], crack_depth_m: float, ad
         Crack depth q [m].
     added_compliance : callable, optional
         The finite-element dC(s) [m/N] (``stiffness.method: fem``; `gearlib.physics.fem.crack`).
+    fault : FaultCase, optional
+        A tooth fault besides the pitch crack (``crack_depth_m`` must then be 0): the table is
+        :func:`gearlib.physics.faults.fault_stiffness_table`.
     """
+    check_one_fault(crack_depth_m, fault)
+    if fault is not None:
+        return fault_stiffness_table(config, fault)
     return _from_config(config, crack_depth_m, added_compliance)[0]
 
 
@@ -131,6 +138,7 @@ def write_stiffness_table(path: str | Path, crack_depth_m: float, config_path: s
     Path
     """
     config = load_config(config_path)
+    check_one_fault(crack_depth_m, fault)  # before any finite-element work
     if method is not None:
         config["stiffness"]["method"] = method
     method = stiffness_method(config)
@@ -139,8 +147,6 @@ def write_stiffness_table(path: str | Path, crack_depth_m: float, config_path: s
         pitch_crack(mesh_geometry(GearPair.from_config(config)).pinion, crack_depth_m,
                     math.radians(config["crack"]["angle_deg"]), config["crack"]["g_reading"])
         added = added_compliance_interpolant(added_compliance_from_config(config, crack_depth_m)[0])
-    if fault is not None and crack_depth_m != 0.0:
-        raise ParameterError(f"tooth 0 has one fault: with a {fault.fault}, crack_depth_m must be 0, got {crack_depth_m!r}")
     if fault is None:
         df, gears, model, angle = _from_config(config, crack_depth_m, added)
     else:
