@@ -117,7 +117,10 @@ def test_a_detector_trained_under_one_crack_model_is_tested_on_the_others_runs()
     rate = {v: by[v][alarm][~healthy].mean() for v in by}
     # the signature it learned carries over to b (weaker, found less often), not to c's opposite one
     assert rate["a"] > 0.5 and rate["a"] > rate["b"] > 0.1 and rate["c"] < 0.01
-    transfer = crack_model_transfer(cross[cross["variant"] != "a"], own.assign(variant="a"), cfg,
+    own = own.assign(variant="a")
+    alphas = cfg.false_alarm_rates
+    transfer = crack_model_transfer(cross[cross["variant"] != "a"], detection.detection_metrics(own, alphas),
+                                    detection.pod_table(own, alphas, cfg.pod_link, cfg.pod_scale), cfg,
                                     {"a": "pem", "b": "fem_mu0", "c": "fem_stuck"}, {"a": "a", "b": "a", "c": "a"},
                                     0.5)
     at = transfer[np.isclose(transfer["fa_target"], 0.01)].set_index("test_crack_model")

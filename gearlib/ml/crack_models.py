@@ -165,28 +165,27 @@ def _run_transfer(train, job, cfg, bench, meta, X, splits) -> pd.DataFrame:
     return run_job(job, cfg, bench, meta, X, splits, bench.seed).assign(trained_on=train)
 
 
-def crack_model_transfer(cross: pd.DataFrame, detections: pd.DataFrame, cfg: DetectionConfig,
+def crack_model_transfer(cross: pd.DataFrame, metrics: pd.DataFrame, pods: pd.DataFrame, cfg: DetectionConfig,
                          models: Mapping[str, str], families: Mapping[str, str],
                          smallest_depth_mm: float) -> pd.DataFrame:
     """a90 and balanced accuracy of each supervised detector per (train model, test model) of a family.
 
-    ``cross``: :func:`cross_model_detections`; ``detections``: every variant's own evaluation, whose
-    rows of the same detectors are the diagonal (trained and tested under one model). One row per
-    family, folds, feature set, detector, noise level, false-alarm rate and pair: ``train_crack_model``,
+    ``cross``: :func:`cross_model_detections`; ``metrics`` and ``pods``: every variant's own evaluation
+    (:func:`gearlib.ml.detection.detection_metrics`, :func:`gearlib.ml.detection.pod_table`), whose rows
+    of the same detectors are the diagonal (trained and tested under one model). One row per family,
+    folds, feature set, detector, noise level, false-alarm rate and pair: ``train_crack_model``,
     ``test_crack_model``, the POD fit's ``a90_upper_mm`` and text ``a90``, ``balanced_accuracy``,
     ``detection_rate`` and ``roc_auc``.
     """
     if not len(cross):
         return pd.DataFrame({"family": pd.Series(dtype=str)})
-    own = detections[detections["variant"].isin({*cross["variant"], *cross["trained_on"]})
-                     & detections["family"].isin(set(cross["family"]))]
-    both = pd.concat([own.assign(trained_on=own["variant"]), cross], ignore_index=True)
     alphas, keys = cfg.false_alarm_rates, [*DETECTOR_KEYS, "fa_target"]
-    parts = []
-    for trained_on, g in both.groupby("trained_on", sort=False):
-        metrics = detection_metrics(g, alphas)
-        pods = pod_table(g, alphas, cfg.pod_link, cfg.pod_scale)
-        parts.append(metrics.merge(pods, on=keys).assign(trained_on=trained_on))
+    own = metrics[metrics["variant"].isin({*cross["variant"], *cross["trained_on"]})
+                  & metrics["family"].isin(set(cross["family"]))].merge(pods, on=keys)
+    parts = [own.assign(trained_on=own["variant"])]
+    for trained_on, g in cross.groupby("trained_on", sort=False):
+        parts.append(detection_metrics(g, alphas).merge(pod_table(g, alphas, cfg.pod_link, cfg.pod_scale), on=keys)
+                     .assign(trained_on=trained_on))
     out = pd.concat(parts, ignore_index=True).assign(smallest_depth_mm=smallest_depth_mm)
     out["family"] = out["variant"].map(families)
     out["train_crack_model"] = out["trained_on"].map(models)

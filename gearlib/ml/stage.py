@@ -62,7 +62,7 @@ def crack_model_section(models: dict[str, str], families: dict[str, str], metric
     band = crack_model_band(metrics, pods, alpha, det_cfg.reference, models, families, smallest) if models else empty
     if not len(band):
         return empty, empty, ""
-    transfer = crack_model_transfer(cross, detections, det_cfg, models, families, smallest)
+    transfer = crack_model_transfer(cross, metrics, pods, det_cfg, models, families, smallest)
     return band, transfer, crack_model_markdown(band, alpha, det_cfg.reference, transfer=transfer)
 
 
