@@ -44,6 +44,24 @@ FAULT_TYPES: dict[str, tuple[str | None, str]] = {
     "missing_tooth": (None, ""),
 }
 
+HEALTHY = "healthy"
+"""The ``fault`` of a run without any (crack depth 0, no case of the ``faults`` section)."""
+PITCH_CRACK = "pitch_crack"
+"""The ``fault`` of a run with the pitch-circle crack of ``grid.crack_depth_mm`` (severity: its depth q [mm])."""
+FAULT_CLASSES: tuple[str, ...] = (HEALTHY, PITCH_CRACK, *FAULT_TYPES)
+"""Every ``fault`` a run can carry, in the order of the dataset's classes (``label``)."""
+
+
+def run_fault(crack_depth_mm: float, case: "FaultCase | None" = None) -> dict[str, Any]:
+    """The ``fault``, ``severity`` and ``severity_unit`` of a run: its ``case``, else the pitch crack of
+    depth ``crack_depth_mm`` [mm] (severity q in mm), healthy at q = 0 (severity 0)."""
+    check_one_fault(crack_depth_mm * 1e-3, case)
+    if case is not None:
+        return {"fault": case.fault, "severity": float(case.severity), "severity_unit": case.unit}
+    if crack_depth_mm == 0.0:
+        return {"fault": HEALTHY, "severity": 0.0, "severity_unit": ""}
+    return {"fault": PITCH_CRACK, "severity": float(crack_depth_mm), "severity_unit": "mm"}
+
 
 @dataclass(frozen=True)
 class FaultCase:
