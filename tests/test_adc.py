@@ -1,9 +1,9 @@
-"""ADC quantisation against the uniform-error closed form, and its refusal to clip."""
+"""ADC quantisation against the uniform-error closed form, its refusal to clip, and clipping where asked."""
 
 import numpy as np
 import pytest
 
-from gearlib.signals.adc import lsb, quantise
+from gearlib.signals.adc import lsb, overrange, quantise
 from gearlib.core.parameters import ParameterError
 
 
@@ -35,3 +35,14 @@ def test_bad_resolution_or_range_is_refused():
         quantise(np.zeros(3), 1, 1.0)
     with pytest.raises(ParameterError, match="full_scale"):
         quantise(np.zeros(3), 16, 0.0)
+
+
+def test_clipping_where_asked_holds_the_rails_and_marks_those_samples():
+    bits, full_scale = 8, 1.0
+    step = lsb(bits, full_scale)
+    x = np.array([-3.0, -1.0, 0.3, 1.0 - step, 1.0, 2.5])
+    np.testing.assert_array_equal(overrange(x, bits, full_scale), [True, False, False, False, True, True])
+    q = quantise(x, bits, full_scale, clip=True)
+    np.testing.assert_allclose(q, [-1.0, -1.0, round(0.3 / step) * step, 1.0 - step, 1.0 - step, 1.0 - step])
+    inside = ~overrange(x, bits, full_scale)
+    np.testing.assert_array_equal(q[inside], quantise(x[inside], bits, full_scale))  # the rest as without clipping

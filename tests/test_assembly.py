@@ -14,7 +14,7 @@ import pytest
 
 from gearlib.core.channels import channel_unit
 from gearlib.core.io import read_metadata, read_units, write_parquet
-from gearlib.core.parameters import GearPair
+from gearlib.core.parameters import GearPair, ParameterError
 from gearlib.data.assembly import build_dataset
 from gearlib.data.runs import write_run_tables
 from gearlib.physics.gear_errors import draw_ideal, draw_iso1328
@@ -90,8 +90,10 @@ def test_build_dataset_tables_units_and_labels(tables):
     assert set(runs["record_method"]) == {"full"} and set(runs["record_revolutions"]) == {3}
     records = pd.read_parquet(paths["records"])
     assert len(records) == 8 * 2 * 2 * 2  # runs x record channels x N (1, 3) x SNR levels
-    assert records.columns[:10].tolist() == ["run_id", "variant", "crack_depth_mm", "input_torque_Nm", "speed_rpm",
-                                             "specimen", "noise_level", "channel", "label", "label_name"]
+    assert records.columns[:13].tolist() == ["run_id", "variant", "fault", "severity", "severity_unit", "crack_depth_mm",
+                                             "input_torque_Nm", "speed_rpm", "specimen", "noise_level", "channel",
+                                             "label", "label_name"]
+    assert set(zip(records["fault"], records["severity"])) == {("healthy", 0.0), ("pitch_crack", 0.5)}
     assert read_units(paths["records"])["revolutions_averaged"] == "revolutions"
     # N = 1 averages the first revolution: the first window's raw samples (its time-domain indices are
     # the window's); its TSA is the record's Fourier resampling, which the noise makes differ a little
@@ -123,3 +125,27 @@ def test_dataset_readable_by_every_reader(tables):
     lengths = duckdb.sql(f"SELECT DISTINCT len(samples) FROM '{paths['windows']}' ORDER BY 1").fetchall()
     assert lengths == [(800,), (1200,)]  # one revolution at 1500 and at 1000 rpm
 
+
+
+def test_tooth_fault_runs_are_classes_after_the_pitch_crack(tmp_path, config):
+    """A run of a tooth fault of the faults section: its own run id, fault and severity columns in its unit,
+    crack depth 0 and a label after the pitch crack's; rows ordered by class, so the healthy and pitch-crack
+    rows come first, as in a dataset without faults. A run of a fault the configuration does not list is refused."""
+    runs = grid_runs(config)
+    config["faults"] = {"tip_chip": {"depth_mm": [1.2, 0.6], "width_fraction": 0.5}}
+    chip = {**_run(0.0, 0, 1000.0, "realistic"), "fault": "tip_chip", "severity": 1.2, "severity_unit": "mm",
+            "case": "tip_chip_1.2mm", "fault_parameters": {"width_fraction": 0.5}}
+    paths = build_dataset(*_write_runs(tmp_path, config, [chip, *runs]), tmp_path / "dataset", config)
+    features, table = pd.read_parquet(paths["features"]), pd.read_parquet(paths["runs"])
+    assert table["run_id"].tolist()[-1] == "realistic-tip_chip_1.2mm-T40.0-n1000.0-s0"
+    assert table["fault"].tolist() == ["healthy", "healthy", "pitch_crack", "pitch_crack"] * 2 + ["tip_chip"]
+    mine = features[features["fault"] == "tip_chip"]
+    assert set(mine["crack_depth_mm"]) == {0.0} and set(mine["severity"]) == {1.2}
+    assert set(mine["severity_unit"]) == {"mm"} and set(mine["label_name"]) == {"tip_chip_1.2mm"}
+    # classes: healthy 0, crack 0.5 mm 1, chip 0.6 mm 2 (no run here), chip 1.2 mm 3
+    assert set(mine["label"]) == {3}
+    assert all(g["label"].is_monotonic_increasing for _, g in features.groupby("variant"))
+    assert read_units(paths["features"])["severity"] == "see severity_unit"
+    stray = {**chip, "severity": 1.8, "case": "tip_chip_1.8mm"}
+    with pytest.raises(ParameterError, match=r"\('tip_chip', 1.8\)"):
+        build_dataset(*_write_runs(tmp_path / "stray", config, [stray]), tmp_path / "stray_dataset", config)

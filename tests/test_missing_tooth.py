@@ -1,6 +1,7 @@
 """A missing pinion tooth: the mesh stiffness with intervals of no contact, and the RK4 engine
 through the loss of contact and the impact that follows, against a second solver."""
 
+import dataclasses
 import math
 
 import numpy as np
@@ -9,6 +10,7 @@ import pytest
 from gearlib.core.parameters import GearPair, ParameterError, System, load_config
 from gearlib.dynamics.model import DOF_NAMES, base_radii_m, build_model
 from gearlib.dynamics.simulate import integrate, simulate, step_for_output
+from gearlib.physics.gear_errors import draw_errors, mesh_excitation
 from gearlib.physics.mesh_stiffness import StiffnessModel, mesh_stiffness_revolution
 from test_simulate import dop853_reference
 
@@ -105,3 +107,26 @@ def test_missing_tooth_runs_settle_without_blowing_up(speed_rpm):
     per_rev = force.reshape(10, -1)
     assert np.all(per_rev.max(axis=1) > 2.0 * static)
     assert force.mean() == pytest.approx(static, rel=0.05)
+
+
+def test_static_error_of_real_gears_joins_the_contacts_across_the_gap():
+    """ISO 1328 errors (without runout, which adds its cosine everywhere): where a pair is in contact the
+    static error is the healthy table's, sample for sample (the same deviations, weighted by the same pairs'
+    stiffness); in the gap it is finite and runs linearly from the last contact to the next, so no rate spike
+    enters the mesh damping where contact resumes."""
+    drawn = draw_errors(np.random.SeedSequence(5), {"model": "iso1328", "grade": 6, "tolerance_sigmas": 2.0}, GEARS)
+    errors = dataclasses.replace(drawn, pinion=dataclasses.replace(drawn.pinion, eccentricity_m=0.0),
+                                 gear=dataclasses.replace(drawn.gear, eccentricity_m=0.0))
+    healthy, missing = (mesh_excitation(errors, _table(m), GEARS) for m in (False, True))
+    e0, e = healthy.static_error_m, missing.static_error_m
+    k0, k = healthy.stiffness_N_per_m, missing.stiffness_N_per_m
+    gap = k == 0.0
+    assert gap.any() and np.isfinite(e).all()
+    # with a single pair left in contact it carries the whole weight: the old pair's deviation alone
+    both = (k > 0) & (k == k0)
+    assert np.array_equal(e[both], e0[both])
+    starts = np.flatnonzero(gap & ~np.roll(gap, 1))
+    first = np.arange(starts[0], starts[0] + np.argmin(gap[starts[0]:]))  # the first gap, whole
+    before, after = first[0] - 1, first[-1] + 1
+    line = e[before] + (e[after] - e[before]) * (first - before) / (after - before)
+    np.testing.assert_allclose(e[first], line, rtol=0, atol=1e-18)

@@ -16,6 +16,7 @@ from gearlib.core.variants import variant_config
 from gearlib.core.seeds import noise_rng
 from gearlib.data.runs import baseline_record, labels, run_tables
 from gearlib.dynamics.variation import simulate_specimen
+from gearlib.physics.faults import FaultCase
 from gearlib.physics.stiffness_table import stiffness_table_from_config
 from gearlib.signals.adc import lsb
 from gearlib.signals.condition_indicators import TACHO_MARGIN
@@ -49,7 +50,16 @@ def config():
 
 
 def test_labels_ascending_healthy_first():
-    assert labels([0.5, 0.0, 1.1]) == {0.0: (0, "healthy"), 0.5: (1, "crack_0.5mm"), 1.1: (2, "crack_1.1mm")}
+    assert labels([0.5, 0.0, 1.1]) == {("healthy", 0.0): (0, "healthy"), ("pitch_crack", 0.5): (1, "crack_0.5mm"),
+                                       ("pitch_crack", 1.1): (2, "crack_1.1mm")}
+
+
+def test_labels_put_the_tooth_faults_after_the_pitch_crack_in_their_order():
+    cases = [FaultCase("missing_tooth", 1.0, ""), FaultCase("spall", 1.0, "mm"), FaultCase("tip_chip", 1.8, "mm"),
+             FaultCase("tip_chip", 0.6, "mm")]
+    assert list(labels([0.0, 0.3], cases).values()) == [
+        (0, "healthy"), (1, "crack_0.3mm"), (2, "tip_chip_0.6mm"), (3, "tip_chip_1.8mm"), (4, "spall_1.0mm"),
+        (5, "missing_tooth")]
 
 
 def _run(q, specimen=0, speed=1000.0, variant="idealised"):
@@ -202,3 +212,25 @@ def test_floor_noise_of_a_run_is_the_same_whatever_the_gears_do(config):
         np.testing.assert_allclose(noise["loud"][key], n, rtol=0, atol=1e-13 * scale)  # float64 rounding only
         density = {lv.label: lv.value for lv in model.levels}[key[0]]
         assert np.std(n) == pytest.approx(floor_std(key[1], density, model, FS), rel=0.1)  # 3600 samples: 1 % std
+
+
+def test_a_clipping_converter_counts_its_clipped_samples_per_window(config):
+    """sensor.adc.overrange: clip holds acc_y2 (a sine of amplitude 1 and a pulse) at a range of 0.9 and counts
+    the clipped samples in each window and record; the unquantised dte counts none. Refused by default."""
+    run = _run(0.5)
+    signals = synthetic_signals(1000.0, recorded_duration_s(FS, 1000.0, 1, 3), crack_pulse=0.5)
+    config["sensor"] = {"tachometer": False, "housing": None,
+                        "adc": {"bits": 16, "range": {"acc_y2": 0.9}, "overrange": "clip"}}
+    features, windows, records = run_tables(signals, run, config)
+    acc = features[features["channel"] == "acc_y2"]
+    assert (acc["adc_clipped_samples"] > 0).all()
+    assert (features.loc[features["channel"] == "dte", "adc_clipped_samples"] == 0).all()
+    assert windows["adc_clipped_samples"].tolist() == features["adc_clipped_samples"].tolist()
+    for row in windows[windows["channel"] == "acc_y2"].itertuples():
+        # at the rails: -0.9 or 0.9 less one step
+        assert np.count_nonzero(np.abs(row.samples) >= 0.9 - 1.8 / 2**16 - 1e-7) >= row.adc_clipped_samples
+        assert np.abs(row.samples).max() <= 0.9
+    assert (records.loc[records["channel"] == "acc_y2", "adc_clipped_samples"] >= acc["adc_clipped_samples"].max()).all()
+    config["sensor"]["adc"]["overrange"] = "refuse"
+    with pytest.raises(ParameterError, match="outside the ADC range"):
+        run_tables(signals, run, config)

@@ -18,6 +18,8 @@ def test_realistic_variant_turns_the_whole_path_on():
     assert s.housing.bearings == (1, 3)
     assert s.housing.resonances[0] == Resonance(2650.0, 0.03, 10.0)
     assert isinstance(s.adc, Adc) and s.adc.bits == 16 and "acc_housing" in s.adc.full_scale
+    assert s.adc.overrange == "clip"
+    assert sensor_config({"sensor": {"adc": {"bits": 16, "range": {"acc_y1": 1.0}}}}).adc.overrange == "refuse"
 
 
 @pytest.mark.parametrize("section, match", [
@@ -33,6 +35,7 @@ def test_realistic_variant_turns_the_whole_path_on():
     ({"adc": {"bits": 40, "range": {"acc_y1": 1.0}}}, "bits"),
     ({"adc": {"bits": 16, "range": {"acc_y1": -1.0}}}, r"range.acc_y1"),
     ({"adc": {"bits": 16, "range": {}}}, "at least one channel"),
+    ({"adc": {"bits": 16, "range": {"acc_y1": 1.0}, "overrange": "wrap"}}, r"sensor.adc.overrange = 'wrap'"),
 ])
 def test_bad_values_are_refused_naming_the_key(section, match):
     with pytest.raises(ParameterError, match=match):

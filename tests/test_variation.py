@@ -7,7 +7,9 @@ import numpy as np
 import pandas as pd
 import pytest
 
+from gearlib.core.seeds import TORQUE_STREAM, run_seed
 from gearlib.dynamics import variation
+from gearlib.physics.faults import fault_cases, fault_stiffness_table
 from gearlib.physics.stiffness_table import stiffness_table_from_config
 from gearlib.core.parameters import ParameterError, System, load_config
 from gearlib.core.variants import variant_config
@@ -172,3 +174,23 @@ def test_a_baseline_record_is_the_specimen_with_its_own_torque_draw():
     with pytest.raises(ParameterError, match="baseline record is healthy"):
         variation.simulate_specimen(config, stiffness_table_from_config(config, 0.5e-3), 0.5, 40.0, 1500.0, 1, 0.02,
                                     baseline=True)
+
+
+def test_a_tooth_fault_run_is_the_specimen_with_its_own_draws_and_its_fault_recorded():
+    """A run with a fault of the faults section: the same specimen as its healthy run at that point, its own
+    torque (and so noise) stream, its case and severity in the metadata; the pitch-crack run's torque is what
+    it was before faults existed (no extra key). A crack depth beside the fault is refused."""
+    config = variant_config(load_config(), "idealised")
+    case = fault_cases(config)[0]
+    table = fault_stiffness_table(config, case)
+    (_, m0), (_, mf) = [variation.simulate_specimen(config, t, 0.0, 40.0, 1500.0, 1, 0.02, fault=f)
+                        for t, f in ((stiffness_table_from_config(config, 0.0), None), (table, case))]
+    assert m0["run"]["fault"] == "healthy" and "case" not in m0["run"]
+    assert {k: mf["run"][k] for k in ("fault", "severity", "severity_unit", "case")} == \
+        {"fault": case.fault, "severity": case.severity, "severity_unit": case.unit, "case": case.name}
+    assert mf["variation"]["torque_factor"] != m0["variation"]["torque_factor"]
+    assert mf["variation"]["torque_factor"] == variation.torque_factor(config, 0.0, 40.0, 1500.0, 1, case=case.name)
+    rng = np.random.default_rng(run_seed(config["seed"], TORQUE_STREAM, 0.0, 40.0, 1500.0, 1))
+    assert m0["variation"]["torque_factor"] == math.exp(config["specimens"]["torque_scatter_rel"] * rng.standard_normal())
+    with pytest.raises(ParameterError, match="tooth 0 has one fault"):
+        variation.simulate_specimen(config, table, 0.5, 40.0, 1500.0, 1, 0.02, fault=case)

@@ -32,6 +32,10 @@ sensor:
       acc_y2: 9806.65
       acc_y5: 9806.65
       acc_housing: 4903.325        # ... and +-500 g
+    overrange: clip                # a missing tooth's strike goes beyond these ranges (16 150 m/s^2 on acc_y2 at
+                                   # 20 N·m), and a range wide enough for it would bury the healthy signal in the
+                                   # 16-bit steps: the converter clips, as a real one does, and the tables count
+                                   # it (adc_clipped_samples). No other run reaches the rails
 baseline:
   enabled: true                    # a healthy baseline record per specimen and operating point, and the
                                    # features of each run relative to it (gearlib.signals.features, README)

@@ -17,14 +17,16 @@ import pandas as pd
 
 from gearlib.core.io import package_versions, read_metadata, write_parquet
 from gearlib.core.noise_levels import noise_sort_key
-from gearlib.data.runs import run_key, with_labels
+from gearlib.data.runs import check_classes, fault_of, labels, run_key, with_labels
 from gearlib.data.schema import (WINDOW_UNITS, error_columns, factor_column, feature_units, record_units, run_units,
                                  window_write_options)
+from gearlib.physics.faults import fault_cases
 from gearlib.signals.features import FEATURE_NAMES
 
 
-def _read_runs(feature_paths: Sequence[str | Path]) -> tuple[pd.DataFrame, dict[str, str]]:
-    """One row per run from the features files' metadata, and the channels' units."""
+def _read_runs(feature_paths: Sequence[str | Path], classes: dict) -> tuple[pd.DataFrame, dict[str, str]]:
+    """One row per run from the features files' metadata, in the order of its variant and class
+    (``classes``: :func:`gearlib.data.runs.labels`), and the channels' units."""
     rows, channel_units = [], {}
     for path in feature_paths:
         meta = read_metadata(path)
@@ -33,6 +35,7 @@ def _read_runs(feature_paths: Sequence[str | Path]) -> tuple[pd.DataFrame, dict[
         rows.append({
             "run_id": run_key(run),
             "variant": str(run["variant"]),
+            **fault_of(run),
             "crack_depth_mm": float(run["crack_depth_mm"]),
             "input_torque_Nm": float(run["input_torque_Nm"]),
             "speed_rpm": float(run["speed_rpm"]),
@@ -48,8 +51,12 @@ def _read_runs(feature_paths: Sequence[str | Path]) -> tuple[pd.DataFrame, dict[
             **_record_columns(meta["record"]),
         })
     runs = pd.DataFrame(rows).astype({"specimen": "int32"})
-    return runs.sort_values(["variant", "crack_depth_mm", "input_torque_Nm", "speed_rpm", "specimen"],
-                            kind="mergesort", ignore_index=True), channel_units
+    keys = list(zip(runs["fault"], runs["severity"]))
+    check_classes(keys, classes)
+    rank = pd.Series([classes[k][0] for k in keys], index=runs.index)
+    order = runs.assign(_class=rank).sort_values(["variant", "_class", "input_torque_Nm", "speed_rpm", "specimen"],
+                                                 kind="mergesort").index
+    return runs.loc[order].reset_index(drop=True), channel_units
 
 
 def _record_columns(record: dict[str, Any]) -> dict[str, Any]:
@@ -61,7 +68,8 @@ def _record_columns(record: dict[str, Any]) -> dict[str, Any]:
             "periodicity_error": float(max(error.values())) if error else float("nan")}
 
 
-_SORT = ["variant", "crack_depth_mm", "input_torque_Nm", "speed_rpm", "specimen", "noise_level", "channel", "window_id"]
+# The class (label) orders the faults: healthy, the pitch crack by depth, then the tooth faults.
+_SORT = ["variant", "label", "input_torque_Nm", "speed_rpm", "specimen", "noise_level", "channel", "window_id"]
 
 
 def build_dataset(feature_paths: Sequence[str | Path], window_paths: Sequence[str | Path],
@@ -79,7 +87,8 @@ def build_dataset(feature_paths: Sequence[str | Path], window_paths: Sequence[st
         Destination folder; it receives ``features.parquet``, ``windows.parquet``,
         ``records.parquet`` and ``runs.parquet`` (each atomically).
     config : dict
-        The configuration the runs were made with.
+        The configuration the runs were made with (its ``grid.crack_depth_mm`` and ``faults`` are the
+        classes, :func:`gearlib.data.runs.labels`).
 
     Returns
     -------
@@ -87,17 +96,15 @@ def build_dataset(feature_paths: Sequence[str | Path], window_paths: Sequence[st
         Table name (:data:`gearlib.data.schema.TABLES`) -> path.
     """
     out = Path(out_dir)
-    runs, channel_units = _read_runs(feature_paths)
-    crack_depths = config["grid"]["crack_depth_mm"]
-    tables = {}
-    for name, files in (("features", feature_paths), ("windows", window_paths)):
-        df = pd.concat([pd.read_parquet(p) for p in files], ignore_index=True)
-        tables[name] = with_labels(df.sort_values(_SORT, kind="mergesort", ignore_index=True, key=noise_sort_key),
-                                   crack_depths)
-    features, windows = tables["features"], tables["windows"]
-    records = pd.concat([pd.read_parquet(p) for p in record_paths], ignore_index=True)
-    records = with_labels(records.sort_values([c if c != "window_id" else "revolutions_averaged" for c in _SORT],
-                                              kind="mergesort", ignore_index=True, key=noise_sort_key), crack_depths)
+    crack_depths, cases = config["grid"]["crack_depth_mm"], fault_cases(config)
+    runs, channel_units = _read_runs(feature_paths, labels(crack_depths, cases))
+
+    def labelled(files, sort):
+        df = with_labels(pd.concat([pd.read_parquet(p) for p in files], ignore_index=True), crack_depths, cases)
+        return df.sort_values(sort, kind="mergesort", ignore_index=True, key=noise_sort_key)
+
+    features, windows = labelled(feature_paths, _SORT), labelled(window_paths, _SORT)
+    records = labelled(record_paths, [c if c != "window_id" else "revolutions_averaged" for c in _SORT])
     for name, table in (("features", features), ("records", records)):
         if not np.isfinite(table[list(FEATURE_NAMES)].to_numpy(dtype=float)).all():
             raise ValueError(f"{name} contain NaN or infinite values")

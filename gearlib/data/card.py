@@ -20,6 +20,7 @@ from gearlib.core.io import package_versions
 from gearlib.core.templates import render
 from gearlib.data.runs import labels
 from gearlib.data.schema import KEY_DESCRIPTIONS, KEY_UNITS, RECORD_DESCRIPTIONS, run_units
+from gearlib.physics.faults import PITCH_CRACK, fault_cases
 from gearlib.physics.stiffness_table import crack_model_name
 from gearlib.signals.noise import describe_noise, noise_model
 from gearlib.signals.features import BASELINE_FEATURE_DESCRIPTIONS, BASELINE_FEATURE_UNITS, FEATURE_NAMES, FEATURE_UNITS
@@ -64,7 +65,13 @@ def dataset_card(features: pd.DataFrame, windows: pd.DataFrame, runs: pd.DataFra
     variants = config["variant_sections"]
     g = config["gear_pair"]
     channels = list(dict.fromkeys(features["channel"]))
-    label_rows = [(index, name, q) for q, (index, name) in labels(grid["crack_depth_mm"]).items()]
+    cases = fault_cases(config)
+    units = {(PITCH_CRACK, float(q)): "mm" for q in grid["crack_depth_mm"]} | {(c.fault, c.severity): c.unit for c in cases}
+    label_rows = [(index, name, fault, f"{severity:g}", units.get((fault, severity)) or "—")
+                  for (fault, severity), (index, name) in labels(grid["crack_depth_mm"], cases).items()]
+    by_type = {c.fault: [d for d in cases if d.fault == c.fault] for c in cases}
+    fault_rows = [(f"`{fault}`", ", ".join(f"{c.severity:g}" for c in same) + (f" {same[0].unit}" if same[0].unit else ""),
+                   ", ".join(f"{k} = {v:g}" for k, v in same[0].parameters) or "—") for fault, same in by_type.items()]
     lengths = windows.groupby("speed_rpm")["samples"].first().map(len)
     shaft_rows = [(f"`{f}`", config["pinion_shaft"][f], config["gear_shaft"][f]) for f in config["pinion_shaft"]]
     run_columns = ", ".join(f"`{c}`" + (f" [{u}]" if (u := run_units(runs).get(c)) else "") for c in runs.columns)
@@ -107,6 +114,8 @@ def dataset_card(features: pd.DataFrame, windows: pd.DataFrame, runs: pd.DataFra
         noise_models={name: describe_noise(model, config["simulation"]["fs_hz"]) for name, model in noises.items()},
         noise_levels=sum(len(model.levels) for model in noises.values()),
         label_rows=label_rows,
+        fault_rows=fault_rows,
+        classes=len(label_rows),
         version_rows=list(package_versions().items()),
         config_yaml=yaml.safe_dump(config, sort_keys=False, allow_unicode=True).rstrip(),
     )

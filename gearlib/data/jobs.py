@@ -21,6 +21,7 @@ from gearlib.data.runs import baseline_id, baseline_record, read_record, run_id,
 from gearlib.data.schema import baseline_record_units
 from gearlib.dynamics.simulate import SimulationDiverged
 from gearlib.dynamics.variation import simulate_runs
+from gearlib.physics.faults import FaultCase
 from gearlib.sensors.path import sensor_config
 from gearlib.signals.windows import record_spans_s
 
@@ -41,13 +42,14 @@ def job_runs(simulation_config: dict[str, Any], crack_depth_mm: float, runs: Seq
 
 def _simulated(simulation_config: dict[str, Any], stiffness_table: pd.DataFrame, crack_depth_mm: float,
                runs: Sequence[tuple[float, float, int]], signal_paths: Sequence[str | Path], threads: int,
-               baseline: bool = False):
+               baseline: bool = False, fault: FaultCase | None = None):
     """Simulate ``runs`` (T_p, speed, specimen) and write each signals file: yields ``(run id, path)``."""
     full = job_runs(simulation_config, crack_depth_mm, runs, baseline)
-    results = simulate_runs(simulation_config, stiffness_table, full, threads)
+    results = simulate_runs(simulation_config, stiffness_table, full, threads, fault)
     variant = simulation_config["variant"]
     for run, signals_path in zip(full, signal_paths, strict=True):
-        rid = baseline_id(variant, *run[1:4]) if baseline else run_id(variant, *run[:4])
+        rid = (baseline_id(variant, *run[1:4]) if baseline
+               else run_id(variant, *run[:4], fault.name if fault is not None else None))
         try:
             signals, metadata = next(results)
         except SimulationDiverged as err:
@@ -60,8 +62,9 @@ def write_runs(simulation_config: dict[str, Any], features_config: dict[str, Any
                crack_depth_mm: float, runs: Sequence[tuple[float, float, int]], signal_paths: Sequence[str | Path],
                feature_paths: Sequence[str | Path], window_paths: Sequence[str | Path],
                record_paths: Sequence[str | Path], threads: int = 1,
-               baseline_paths: Sequence[str | Path] | None = None):
-    """Simulate runs of one crack depth and write each one's signals, features, windows and records files.
+               baseline_paths: Sequence[str | Path] | None = None, fault: FaultCase | None = None):
+    """Simulate runs of one crack depth (or of one tooth fault) and write each one's signals, features,
+    windows and records files.
 
     The workflow's job: the runs are integrated ``threads`` at a time
     (:func:`gearlib.dynamics.variation.simulate_runs`); each run's features and windows come from its
@@ -76,7 +79,7 @@ def write_runs(simulation_config: dict[str, Any], features_config: dict[str, Any
     features_config : dict
         ``gear_pair``, ``seed``, ``features`` and ``dataset.window_dtype``.
     stiffness_table : DataFrame
-        Mesh stiffness over one pinion revolution at ``crack_depth_mm`` [mm].
+        Mesh stiffness over one pinion revolution at ``crack_depth_mm`` [mm] (of the ``fault``, with one).
     runs : sequence of (float, float, int)
         Nominal input torque T_p [N·m], speed [rpm] and specimen of each run.
     signal_paths, feature_paths, window_paths, record_paths : sequence of path
@@ -86,6 +89,9 @@ def write_runs(simulation_config: dict[str, Any], features_config: dict[str, Any
     baseline_paths : sequence of path, optional
         The baseline record of each run's specimen and operating point (:func:`write_baselines`),
         in the order of ``runs``: the runs get the baseline-relative features.
+    fault : FaultCase, optional
+        The tooth fault of the ``faults`` section every run carries (``crack_depth_mm`` 0;
+        :func:`gearlib.dynamics.variation.simulate_specimen`).
 
     Yields
     ------
@@ -101,7 +107,7 @@ def write_runs(simulation_config: dict[str, Any], features_config: dict[str, Any
             or (baseline_paths is not None and len(baseline_paths) != len(runs)):
         raise ValueError(f"{len(runs)} runs need as many signal, feature, window, record (and baseline) paths")
     baselines = baseline_paths if baseline_paths is not None else [None] * len(runs)
-    written = _simulated(simulation_config, stiffness_table, crack_depth_mm, runs, signal_paths, threads)
+    written = _simulated(simulation_config, stiffness_table, crack_depth_mm, runs, signal_paths, threads, fault=fault)
     yield from _in_processes(((rid, write_run_tables, (signals_path, *paths[:3], features_config, paths[3]))
                               for (rid, signals_path), paths in zip(written, zip(feature_paths, window_paths,
                                                                                  record_paths, baselines))),

@@ -1,7 +1,8 @@
 """One run's tables: its identifiers and labels, its noisy windows and their features, its baseline record.
 
 A run is one simulation of one specimen (a manufactured gear pair, :mod:`gearlib.dynamics.variation`) of
-one dataset variant at one grid point (crack depth q, input torque T_p, speed n_p). Its recorded signals
+one dataset variant at one grid point (its fault: the pitch crack's depth q, or a tooth fault of the
+``faults`` section at a severity; input torque T_p, speed n_p). Its recorded signals
 are cut into consecutive windows of whole pinion revolutions (:mod:`gearlib.signals.windows`); each
 channel receives sensor noise at every level of the variant's noise model (an SNR, or a sensor's
 floor in physical units, :mod:`gearlib.signals.noise`), then the converter's quantisation where one is configured
@@ -21,7 +22,8 @@ from gearlib.core.io import read_metadata, read_units, write_parquet
 from gearlib.core.parameters import ParameterError
 from gearlib.data.schema import WINDOW_UNITS, feature_units, record_units, window_write_options
 from gearlib.dynamics.record import full_record
-from gearlib.signals.adc import quantise
+from gearlib.physics.faults import FAULT_CLASSES, HEALTHY, PITCH_CRACK, FaultCase, run_fault
+from gearlib.signals.adc import overrange, quantise
 from gearlib.signals.features import (BASELINE_FEATURE_NAMES, FEATURE_NAMES, baseline_reference, baseline_window,
                                       compute_features)
 from gearlib.signals.noise import add_sensor_noise, noise_model
@@ -31,9 +33,13 @@ from gearlib.signals.tacho_pulses import pulse_times_s
 from gearlib.signals.windows import hunting_phase, tacho_windows, window_starts
 
 
-def run_id(variant: str, crack_depth_mm: float, input_torque_Nm: float, speed_rpm: float, specimen: int) -> str:
-    """Identifier of a run, e.g. ``realistic-q0.3-T40.0-n1000.0-s2``."""
-    return f"{variant}-q{crack_depth_mm}-T{input_torque_Nm}-n{speed_rpm}-s{int(specimen)}"
+def run_id(variant: str, crack_depth_mm: float, input_torque_Nm: float, speed_rpm: float, specimen: int,
+           case: str | None = None) -> str:
+    """Identifier of a run, e.g. ``realistic-q0.3-T40.0-n1000.0-s2``; a run of a fault ``case`` of the
+    ``faults`` section (its :class:`gearlib.physics.faults.FaultCase` name) in place of the crack depth,
+    ``realistic-tip_chip_0.6mm-T40.0-n1000.0-s2``."""
+    fault = case if case is not None else f"q{crack_depth_mm}"
+    return f"{variant}-{fault}-T{input_torque_Nm}-n{speed_rpm}-s{int(specimen)}"
 
 
 def baseline_id(variant: str, input_torque_Nm: float, speed_rpm: float, specimen: int) -> str:
@@ -42,28 +48,51 @@ def baseline_id(variant: str, input_torque_Nm: float, speed_rpm: float, specimen
 
 
 def run_key(run: dict[str, Any]) -> str:
-    """:func:`run_id` of a run's metadata (``variant``, grid point, ``specimen``), or
-    :func:`baseline_id` for a baseline record (``baseline: true``)."""
+    """:func:`run_id` of a run's metadata (``variant``, grid point, ``specimen``, its fault ``case`` if
+    any), or :func:`baseline_id` for a baseline record (``baseline: true``)."""
     if run.get("baseline"):
         return baseline_id(run["variant"], run["input_torque_Nm"], run["speed_rpm"], run["specimen"])
-    return run_id(run["variant"], run["crack_depth_mm"], run["input_torque_Nm"], run["speed_rpm"], run["specimen"])
+    return run_id(run["variant"], run["crack_depth_mm"], run["input_torque_Nm"], run["speed_rpm"], run["specimen"],
+                  run.get("case"))
 
 
-def labels(crack_depths_mm: Iterable[float]) -> dict[float, tuple[int, str]]:
-    """Class index and name of each crack depth [mm]: ascending order, 0 mm is ``healthy``."""
-    out = {}
-    for index, q in enumerate(sorted(set(float(q) for q in crack_depths_mm))):
-        out[q] = (index, "healthy" if q == 0.0 else f"crack_{q}mm")
-    return out
+def fault_of(run: dict[str, Any]) -> dict[str, Any]:
+    """The ``fault``, ``severity`` and ``severity_unit`` of a run's metadata; a run that does not give them is
+    the pitch crack's of its ``crack_depth_mm`` (:func:`gearlib.physics.faults.run_fault`)."""
+    if "fault" in run:
+        return {"fault": str(run["fault"]), "severity": float(run["severity"]), "severity_unit": str(run["severity_unit"])}
+    return run_fault(float(run["crack_depth_mm"]))
 
 
-def with_labels(df: pd.DataFrame, crack_depths_mm: Iterable[float]) -> pd.DataFrame:
-    """``df`` with ``label`` and ``label_name`` (see :func:`labels`) inserted after ``channel``."""
-    classes = labels(crack_depths_mm)
+def labels(crack_depths_mm: Iterable[float], cases: Iterable[FaultCase] = ()) -> dict[tuple[str, float], tuple[int, str]]:
+    """Class index and name of each (fault, severity) of a grid: healthy (index 0), the pitch crack's depths
+    q [mm] ascending (``crack_<q>mm``), then the tooth faults of ``cases`` in the order of
+    :data:`gearlib.physics.faults.FAULT_CLASSES`, each type's severities ascending (named by the case,
+    ``tip_chip_0.6mm``)."""
+    classes = [((HEALTHY, 0.0), "healthy")]
+    classes += [((PITCH_CRACK, q), f"crack_{q}mm") for q in sorted(set(float(q) for q in crack_depths_mm)) if q > 0]
+    classes += [((c.fault, c.severity), c.name)
+                for c in sorted(set(cases), key=lambda c: (FAULT_CLASSES.index(c.fault), c.severity))]
+    return {key: (index, name) for index, (key, name) in enumerate(classes)}
+
+
+def check_classes(keys: Iterable[tuple[str, float]], classes: dict) -> None:
+    """Every (fault, severity) of ``keys`` is one of the grid's ``classes`` (:func:`labels`), or ParameterError."""
+    unknown = sorted(set(keys) - set(classes))
+    if unknown:
+        raise ParameterError(f"runs of (fault, severity) {unknown} are not classes of the grid: {list(classes)}")
+
+
+def with_labels(df: pd.DataFrame, crack_depths_mm: Iterable[float], cases: Iterable[FaultCase] = ()) -> pd.DataFrame:
+    """``df`` with ``label`` and ``label_name`` (see :func:`labels`, from its ``fault`` and ``severity``)
+    inserted after ``channel``."""
+    classes = labels(crack_depths_mm, cases)
+    keys = list(zip(df["fault"], df["severity"].astype(float)))
+    check_classes(keys, classes)
     out = df.copy()
     at = out.columns.get_loc("channel") + 1
-    out.insert(at, "label", out["crack_depth_mm"].map(lambda q: classes[q][0]).astype("int32"))
-    out.insert(at + 1, "label_name", out["crack_depth_mm"].map(lambda q: classes[q][1]).astype(str))
+    out.insert(at, "label", pd.Series([classes[k][0] for k in keys], index=out.index, dtype="int32"))
+    out.insert(at + 1, "label_name", pd.Series([classes[k][1] for k in keys], index=out.index, dtype=str))
     return out
 
 
@@ -77,9 +106,10 @@ def _noisy_record(signals: pd.DataFrame, run: dict[str, Any], config: dict[str, 
     Returns ``(windows, ladder, pulses, noisy)``: the windows' ``(starts, stops, pulses)`` (from
     tacho pulse to tacho pulse, else at the exact revolution boundaries of the constant speed), the
     averaged revolutions N (:func:`gearlib.signals.records.average_ladder`), the record's tacho pulse
-    times (or ``None``), and an iterator of ``(noise_level, channel, noisy record)`` at
+    times (or ``None``), and an iterator of ``(noise_level, channel, noisy record, clipped)`` at
     the stored precision (``dataset.window_dtype``; the windows' span only, for a channel not in
-    ``features.record_channels``). An SNR's noise is set by the span the published windows cover
+    ``features.record_channels``), ``clipped`` marking the samples the converter held at its rails
+    (``sensor.adc.overrange: clip``; none clipped otherwise). An SNR's noise is set by the span the published windows cover
     (:func:`gearlib.signals.noise.add_sensor_noise`); every sample of the record gets its own draw.
     """
     feat_cfg = config["features"]
@@ -110,11 +140,15 @@ def _noisy_record(signals: pd.DataFrame, run: dict[str, Any], config: dict[str, 
                 stop = None if channel in feat_cfg["record_channels"] else span
                 clean = signals[channel].to_numpy(dtype=float)[:stop]
                 record = add_sensor_noise(clean, config["seed"], run, channel, level, noise, span=span)
+                clipped = np.zeros(record.size, dtype=bool)
                 if channel in adc:
-                    record = quantise(record, sensor.adc.bits, adc[channel], channel)
+                    clip = sensor.adc.overrange == "clip"
+                    if clip:
+                        clipped = overrange(record, sensor.adc.bits, adc[channel])
+                    record = quantise(record, sensor.adc.bits, adc[channel], channel, clip)
                 # Features are computed from the stored precision, so users recomputing them from
                 # windows.parquet get the same numbers.
-                yield level.label, channel, record.astype(dtype)
+                yield level.label, channel, record.astype(dtype), clipped
 
     return windows, average_ladder(feat_cfg["record_revolutions"]), pulses, noisy()
 
@@ -130,8 +164,10 @@ def run_tables(signals: pd.DataFrame, run: dict[str, Any], config: dict[str, Any
         The run's record: ``time_s`` and one column per channel
         (:func:`gearlib.dynamics.record.full_record`).
     run : dict
-        ``variant``, ``crack_depth_mm``, ``input_torque_Nm`` (nominal), ``speed_rpm``,
-        ``specimen`` and ``fs_hz`` [Hz] of the run.
+        ``variant``, ``crack_depth_mm``, ``input_torque_Nm`` (nominal), ``speed_rpm``, ``specimen`` and
+        ``fs_hz`` [Hz] of the run; its ``fault``, ``severity`` and ``severity_unit``
+        (:func:`gearlib.physics.faults.run_fault`, that of the pitch crack where absent), and ``case`` for
+        a tooth fault of the ``faults`` section.
     config : dict
         The configuration (``seed``, ``features``, ``sensor``, ``dataset.window_dtype``, ``gear_pair``).
     channels : sequence of str, optional
@@ -182,10 +218,11 @@ def run_tables(signals: pd.DataFrame, run: dict[str, Any], config: dict[str, Any
                   for key, g in baseline.groupby(["noise_level", "channel"], sort=False)}
         names = FEATURE_NAMES + BASELINE_FEATURE_NAMES
         extra = {"baseline_id": bid}
+    fault = fault_of(run)
     (starts, stops, pulses), ladder, record_pulses, noisy = _noisy_record(signals, run, config, channels)
     feature_rows, window_rows, record_rows = [], [], []
-    for level, channel, record in noisy:
-        rest = {"variant": str(run["variant"]), "crack_depth_mm": float(run["crack_depth_mm"]),
+    for level, channel, record, clipped in noisy:
+        rest = {"variant": str(run["variant"]), **fault, "crack_depth_mm": float(run["crack_depth_mm"]),
                 "input_torque_Nm": float(run["input_torque_Nm"]), "speed_rpm": speed,
                 "specimen": int(run["specimen"]), "noise_level": level, "channel": channel}
         rows = groups[(level, channel)] if baseline is not None else []
@@ -198,10 +235,11 @@ def run_tables(signals: pd.DataFrame, run: dict[str, Any], config: dict[str, Any
             window = record[start:end]
             values = compute_features(window.astype(float), fs, speed, z1, z2, pulse_times_s=window_pulses,
                                       baseline=reference)
-            feature_rows.append({"run_id": rid, "window_id": w, **rest, **extra,
+            at_rails = {"adc_clipped_samples": int(np.count_nonzero(clipped[start:end]))}
+            feature_rows.append({"run_id": rid, "window_id": w, **rest, **at_rails, **extra,
                                  **{name: float(values[name]) for name in names}})
             tacho = {} if window_pulses is None else {"tacho_pulses_s": window_pulses}
-            window_rows.append({"run_id": rid, "window_id": w, **rest,
+            window_rows.append({"run_id": rid, "window_id": w, **rest, **at_rails,
                                 "start_sample": int(start), "start_time_s": float(time_s[start]), "fs_hz": fs,
                                 **tacho, "samples": window})
         if channel not in config["features"]["record_channels"]:
@@ -212,7 +250,8 @@ def run_tables(signals: pd.DataFrame, run: dict[str, Any], config: dict[str, Any
                           for n in ladder}
         for n, (values, tsa) in averaged_features(record, fs, speed, z1, z2, ladder, record_pulses,
                                                   references).items():
-            record_rows.append({"run_id": rid, **rest, "revolutions_averaged": n, **extra,
+            record_rows.append({"run_id": rid, **rest, "revolutions_averaged": n,
+                                "adc_clipped_samples": int(np.count_nonzero(clipped)), **extra,
                                 **{name: float(values[name]) for name in names}, "tsa": tsa.astype(dtype)})
     features = _typed(pd.DataFrame(feature_rows))
     windows = _typed(pd.DataFrame(window_rows))
@@ -244,7 +283,7 @@ def baseline_record(signals: pd.DataFrame, run: dict[str, Any], config: dict[str
     fs, speed = float(run["fs_hz"]), float(run["speed_rpm"])
     (starts, stops, pulses), ladder, record_pulses, noisy = _noisy_record(signals, run, config, channels)
     rows = []
-    for level, channel, record in noisy:
+    for level, channel, record, _ in noisy:
         keys = {"run_id": run_key(run), "input_torque_Nm": float(run["input_torque_Nm"]), "speed_rpm": speed,
                 "specimen": int(run["specimen"]), "noise_level": level, "channel": channel}
         for w, (start, end, window_pulses) in enumerate(zip(starts, stops, pulses)):

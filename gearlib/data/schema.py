@@ -25,6 +25,9 @@ KEY_UNITS: dict[str, str] = {
     "run_id": "",
     "window_id": "1",
     "variant": "",
+    "fault": "",
+    "severity": "see severity_unit",
+    "severity_unit": "",
     "crack_depth_mm": "mm",
     "input_torque_Nm": "N·m",
     "speed_rpm": "rpm",
@@ -33,13 +36,21 @@ KEY_UNITS: dict[str, str] = {
     "channel": "",
     "label": "1",
     "label_name": "",
+    "adc_clipped_samples": "1",
 }
 
 KEY_DESCRIPTIONS: dict[str, str] = {
-    "run_id": "run identifier: variant, grid point and specimen (<variant>-q<mm>-T<N·m>-n<rpm>-s<specimen>)",
+    "run_id": ("run identifier: variant, grid point and specimen (<variant>-q<mm>-T<N·m>-n<rpm>-s<specimen>; a tooth "
+               "fault's run <variant>-<fault>_<severity><unit>-T<N·m>-n<rpm>-s<specimen>)"),
     "window_id": "index of the window within its run (0 = earliest)",
     "variant": "dataset variant (config/variants/<variant>.yaml): which gear errors the specimens carry",
-    "crack_depth_mm": "crack depth q at the pinion's pitch circle (0 = healthy)",
+    "fault": ("the run's fault, on pinion tooth 0: healthy, pitch_crack (the crack at the pitch circle), tip_chip, "
+              "spall, root_crack or missing_tooth (gearlib.physics.faults; the card gives each one's parameters)"),
+    "severity": ("the fault's severity in the unit of severity_unit: 0 healthy; the crack depth q of pitch_crack; the "
+                 "chip's radial depth from the tip circle; the spall's length up the profile; the root crack's depth; "
+                 "1 for missing_tooth (one severity)"),
+    "severity_unit": "unit of severity (mm, or empty for healthy and missing_tooth)",
+    "crack_depth_mm": "crack depth q at the pinion's pitch circle (0 = no pitch crack: healthy, or another fault)",
     "input_torque_Nm": "nominal input torque T_p of the grid point (the run's drawn torque is in runs.parquet)",
     "speed_rpm": "pinion speed n_p",
     "specimen": "specimen (gear pair) index: the same specimen at every crack depth, torque and speed",
@@ -47,8 +58,12 @@ KEY_DESCRIPTIONS: dict[str, str] = {
                     "against the channel's variance) or 'floor <x> ug/rtHz' (sensor floors in physical units, labelled by "
                     "the accelerometers' density; the card gives every channel's noise)"),
     "channel": "signal channel (see the dataset card)",
-    "label": "class index: crack depths of the grid in ascending order, 0 = healthy",
-    "label_name": "class name: healthy or crack_<q>mm",
+    "label": ("class index of (fault, severity): 0 = healthy, the pitch crack's depths of the grid ascending, then "
+              "each tooth fault's severities ascending (tip_chip, spall, root_crack, missing_tooth)"),
+    "label_name": "class name: healthy, crack_<q>mm, or the tooth fault and its severity (tip_chip_<h>mm, missing_tooth)",
+    "adc_clipped_samples": ("samples of the window (in the records table: of the channel's whole record at that noise "
+                            "level) that the converter held at its rails (sensor.adc.overrange: clip, for a fault's "
+                            "impacts beyond the range); 0 where none was, and for an unquantised channel"),
 }
 
 
@@ -153,7 +168,8 @@ def factor_column(key: str) -> str:
 
 
 RUN_UNITS = {
-    "run_id": "", "variant": "", "crack_depth_mm": "mm", "input_torque_Nm": "N·m", "speed_rpm": "rpm", "specimen": "1",
+    "run_id": "", "variant": "", "fault": "", "severity": "see severity_unit", "severity_unit": "", "crack_depth_mm": "mm",
+    "input_torque_Nm": "N·m", "speed_rpm": "rpm", "specimen": "1",
     "applied_input_torque_Nm": "N·m", "applied_load_torque_Nm": "N·m", "errors_model": "", "errors_grade": "1",
     **{f"{gear}_{name}": "m" for gear in _GEARS for name in (*_ERROR_SIZES, *_ERROR_LISTS)},
     "static_error_rms_m": "m", "fs_hz": "Hz", "dt_s": "s", "record_revolutions": "revolutions", "record_method": "",
@@ -188,7 +204,8 @@ RUN_DESCRIPTIONS = {
 TABLES: dict[str, str] = {
     "features": "condition indicators, one row per window, channel and noise level",
     "windows": "the noisy windows themselves, one row per window, channel and noise level",
-    "runs": "one row per simulated run: variant, grid point, specimen and its drawn physical variation",
+    "runs": "one row per simulated run: variant, grid point (fault and severity, torque, speed), specimen and its drawn "
+            "physical variation",
     "records": "condition indicators of the synchronous average of each run's first N revolutions, one row per "
                "run, channel, noise level and N",
 }
@@ -202,7 +219,7 @@ PRIMARY_KEYS: dict[str, list[str]] = {
 }
 
 LABEL = "label"
-"""The classification target: crack-depth class (``crack_depth_mm`` is the regression target)."""
+"""The classification target: the (fault, severity) class (``severity`` is the regression target)."""
 
 
 @dataclass(frozen=True)

@@ -66,10 +66,11 @@ from typing import Any
 import numpy as np
 
 from gearlib.core.parameters import GearPair, ParameterError, Shaft, System, check_range
-from gearlib.core.seeds import BASELINE_KEY, ERRORS_PART, SHAFT_PART, TORQUE_STREAM, run_seed, specimen_seed
+from gearlib.core.seeds import BASELINE_KEY, ERRORS_PART, SHAFT_PART, TORQUE_STREAM, case_key, run_seed, specimen_seed
 from gearlib.dynamics.record import simulate_record
 from gearlib.dynamics.signal_file import signal_metadata
 from gearlib.dynamics.simulate import simulate
+from gearlib.physics.faults import HEALTHY, FaultCase, run_fault
 from gearlib.physics.gear_errors import PairErrors, draw_errors, mesh_excitation
 from gearlib.sensors.path import sensor_config
 
@@ -173,12 +174,14 @@ def specimen_of(config: dict[str, Any], specimen: int) -> Specimen:
 
 
 def torque_factor(config: dict[str, Any], crack_depth_mm: float, input_torque_Nm: float, speed_rpm: float,
-                  specimen: int, baseline: bool = False) -> float:
+                  specimen: int, baseline: bool = False, case: str | None = None) -> float:
     """Multiplier [-] of the nominal input torque of one run: ``exp(s_T z)``, z standard normal
-    (a ``baseline`` run draws its own, :data:`BASELINE_KEY`)."""
+    (a ``baseline`` run draws its own, :data:`BASELINE_KEY`; a run of fault ``case``, a
+    :class:`gearlib.physics.faults.FaultCase` name, its own, :func:`gearlib.core.seeds.case_key`)."""
     s_T = check_range("torque_scatter_rel", config["specimens"]["torque_scatter_rel"], 0.0, 0.2)
     rng = np.random.default_rng(run_seed(config["seed"], TORQUE_STREAM, crack_depth_mm, input_torque_Nm,
-                                         speed_rpm, specimen, *((BASELINE_KEY,) if baseline else ())))
+                                         speed_rpm, specimen, *((BASELINE_KEY,) if baseline else ()),
+                                         *case_key(case)))
     return float(math.exp(s_T * rng.standard_normal()))
 
 
@@ -211,6 +214,7 @@ def simulate_specimen(
     duration_s: float,
     baseline: bool = False,
     integrate_s: float | None = None,
+    fault: FaultCase | None = None,
 ):
     """Simulate one run: a specimen at a grid point, with its drawn torque.
 
@@ -236,14 +240,20 @@ def simulate_specimen(
         ``simulation.periodic_rtol``): the signals then hold the integrated part, and the
         metadata's ``record`` says how :func:`gearlib.dynamics.record.full_record` extends it.
         Default: integrate ``duration_s`` in full.
+    fault : FaultCase, optional
+        The run's tooth fault of the ``faults`` section (``crack_depth_mm`` must then be 0, and
+        ``stiffness_table`` is the case's, :func:`gearlib.physics.faults.fault_stiffness_table`): its
+        own torque and noise draws (:func:`gearlib.core.seeds.case_key`).
 
     Returns
     -------
     signals : pandas.DataFrame
         :func:`gearlib.dynamics.simulate.simulate` output.
     metadata : dict
-        The signal-file metadata keys of the contract, the run (variant, grid point, specimen)
-        and the drawn variation (the specimen's draws and the run's torque factor).
+        The signal-file metadata keys of the contract, the run (variant, grid point, specimen,
+        its ``fault``, ``severity`` and ``severity_unit``, :func:`gearlib.physics.faults.run_fault`;
+        for a fault case also its ``case`` name and ``fault_parameters``) and the drawn variation
+        (the specimen's draws and the run's torque factor).
 
     Notes
     -----
@@ -255,10 +265,13 @@ def simulate_specimen(
     gearlib.dynamics.simulate.SimulationDiverged
         If the integration blows up.
     """
+    faulted = run_fault(crack_depth_mm, fault)
+    if baseline and faulted["fault"] != HEALTHY:
+        raise ParameterError(f"a baseline record is healthy: it has crack_depth_mm = {crack_depth_mm!r} and fault "
+                             f"{faulted['fault']}")
     drawn = specimen_of(config, specimen)
-    if baseline and crack_depth_mm != 0.0:
-        raise ParameterError(f"a baseline record is healthy: crack_depth_mm = {crack_depth_mm!r} must be 0")
-    factor = torque_factor(config, crack_depth_mm, input_torque_Nm, speed_rpm, specimen, baseline)
+    case = {"case": fault.name, "fault_parameters": dict(fault.parameters)} if fault is not None else {}
+    factor = torque_factor(config, crack_depth_mm, input_torque_Nm, speed_rpm, specimen, baseline, case.get("case"))
     system = varied_system(System.from_config(config), drawn)
     excitation = mesh_excitation(drawn.errors, stiffness_table, system.gears)
     sim = config["simulation"]
@@ -279,9 +292,9 @@ def simulate_specimen(
     metadata = {
         **signal_metadata(signals, system, config, crack_depth_mm * 1e-3, torque, speed_rpm, sim["fs_hz"],
                           transient, duration_s),
-        "run": {"variant": config["variant"], "crack_depth_mm": crack_depth_mm, "input_torque_Nm": input_torque_Nm,
-                "speed_rpm": speed_rpm, "specimen": int(specimen), "fs_hz": sim["fs_hz"],
-                **({"baseline": True} if baseline else {})},
+        "run": {"variant": config["variant"], "crack_depth_mm": crack_depth_mm, **faulted, **case,
+                "input_torque_Nm": input_torque_Nm, "speed_rpm": speed_rpm, "specimen": int(specimen),
+                "fs_hz": sim["fs_hz"], **({"baseline": True} if baseline else {})},
         "variation": {**drawn.summary(system.gears), "torque_factor": factor,
                       "static_error_rms_m": float(np.std(excitation.static_error_m))},
         **record,
@@ -289,7 +302,7 @@ def simulate_specimen(
     return signals, metadata
 
 
-def simulate_runs(config: dict[str, Any], stiffness_table, runs, threads: int = 1):
+def simulate_runs(config: dict[str, Any], stiffness_table, runs, threads: int = 1, fault: FaultCase | None = None):
     """Simulate several runs sharing one stiffness table, ``threads`` at a time.
 
     The batch engine of the workflow: each run is exactly :func:`simulate_specimen` (so the
@@ -307,6 +320,8 @@ def simulate_runs(config: dict[str, Any], stiffness_table, runs, threads: int = 
         optionally ``baseline`` and ``integrate_s`` (:func:`simulate_specimen`).
     threads : int
         Runs integrated at once (1: one after the other, in this thread).
+    fault : FaultCase, optional
+        The tooth fault every run carries (``stiffness_table`` is its table; :func:`simulate_specimen`).
 
     Yields
     ------
@@ -322,9 +337,9 @@ def simulate_runs(config: dict[str, Any], stiffness_table, runs, threads: int = 
     runs = list(runs)
     if threads == 1:
         for run in runs:
-            yield simulate_specimen(config, stiffness_table, *run)
+            yield simulate_specimen(config, stiffness_table, *run, fault=fault)
         return
     from concurrent.futures import ThreadPoolExecutor
 
     with ThreadPoolExecutor(threads) as pool:
-        yield from pool.map(lambda run: simulate_specimen(config, stiffness_table, *run), runs)
+        yield from pool.map(lambda run: simulate_specimen(config, stiffness_table, *run, fault=fault), runs)

@@ -345,7 +345,8 @@ def mesh_excitation(errors: PairErrors, stiffness_table, gears: GearPair) -> Mes
     stiffness_table : pandas.DataFrame
         Mesh stiffness over one pinion revolution (:func:`gearlib.physics.mesh_stiffness.mesh_stiffness_revolution`):
         ``pair_1_N_per_m`` (the pair that entered last) and ``pair_2_N_per_m`` (the one before,
-        0 in single contact), N samples from angle 0, N a multiple of z1.
+        0 in single contact), N samples from angle 0, N a multiple of z1. Where neither pair is in contact
+        (a missing tooth) the static error joins the contacts either side linearly.
     gears : GearPair
         Tooth numbers and the path of contact (for the profile positions).
 
@@ -376,7 +377,13 @@ def mesh_excitation(errors: PairErrors, stiffness_table, gears: GearPair) -> Mes
         xi = samples * step / contact - 0.5  # -1/2 at the pinion's root end, which meets the gear's tip
         deviations.append(errors.pinion.deviation_m(n % z1, xi) + errors.gear.deviation_m(n % z2, -xi))
     e_new, e_old = deviations
-    weighted = (k_new * e_new + k_old * e_old) / (k_new + k_old)
+    k = k_new + k_old
+    touching = k > 0.0
+    weighted = np.divide(k_new * e_new + k_old * e_old, k, out=np.zeros_like(k), where=touching)
+    if not touching.all():
+        # No pair in contact (a missing tooth): no force whatever e is, so e there only joins its two
+        # contacts, linearly and periodically, that its rate stays bounded where the contact resumes.
+        weighted[~touching] = np.interp(i[~touching], i[touching], weighted[touching], period=i.size)
     spread = np.where(k_old > 0.0, weighted - np.minimum(e_new, e_old), 0.0)
     angle = i * step
     runout = (errors.pinion.eccentricity_m * np.cos(angle - errors.pinion.eccentricity_phase_rad)

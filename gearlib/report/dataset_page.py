@@ -12,6 +12,7 @@ import pandas as pd
 from gearlib.core.noise_levels import clean_first
 from gearlib.core.channels import channel_unit
 from gearlib.core.io import read_units
+from gearlib.physics.faults import HEALTHY, PITCH_CRACK
 from gearlib.report.figures.dataset import (counts_figure, feature_distribution_figure, feature_trend_figure,
                                             window_counts)
 from gearlib.report.html import HtmlReport
@@ -52,7 +53,9 @@ def dataset_report(
     # each variant's own cleanest level: variants of different noise models have different levels
     by_variant = {v: clean_first(g) for v, g in features.groupby("variant", sort=False)["noise_level"]}
     clean = "; ".join(f"{v}: {lvs[0]}" for v, lvs in by_variant.items())
-    view = features[(features["channel"] == channel)
+    # the crack-depth figures: the healthy and pitch-crack runs (the tooth faults: reports/faults.html)
+    pitch = features["fault"].isin([HEALTHY, PITCH_CRACK]) if "fault" in features.columns else True
+    view = features[pitch & (features["channel"] == channel)
                     & (features["noise_level"] == features["variant"].map({v: lvs[0] for v, lvs in by_variant.items()}))]
     rep = HtmlReport("gearlib: the labelled dataset")
     n_windows = len(features.drop_duplicates(["run_id", "window_id"]))
@@ -61,7 +64,8 @@ def dataset_report(
         f"for {features['channel'].nunique()} channels and {features['noise_level'].nunique()} noise "
         f"levels ({'; '.join(f'{v}: ' + ', '.join(lvs) for v, lvs in by_variant.items())}). "
         f"The distribution and trend figures show channel {channel} at the cleanest level, "
-        f"{clean}."
+        f"{clean}, of the healthy and pitch-crack runs; the tooth faults' stiffness, spectra and indicators are "
+        "on the fault page (faults.html), their detection and classification on the benchmark page."
     )
     rep.heading("Counts per label and condition")
     counts = window_counts(features)

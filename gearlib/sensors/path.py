@@ -67,6 +67,10 @@ class HousingPath:
     resonances: tuple[Resonance, ...]
 
 
+OVERRANGE = ("refuse", "clip")
+"""What the converter does with a sample beyond its span (:class:`Adc`)."""
+
+
 @dataclass(frozen=True)
 class Adc:
     """Analogue-to-digital conversion of the recorded channels.
@@ -78,10 +82,14 @@ class Adc:
     full_scale : dict
         ``{channel: range}``: the converter's input span is [-range, range] in the channel's
         unit. Channels not listed are stored unquantised.
+    overrange : str
+        A sample beyond the span: ``refuse`` (an error, :mod:`gearlib.signals.adc`) or ``clip`` (held at
+        the nearest rail, as a converter does, and counted in the tables' ``adc_clipped_samples``).
     """
 
     bits: int
     full_scale: dict[str, float]
+    overrange: str = "refuse"
 
 
 @dataclass(frozen=True)
@@ -153,14 +161,17 @@ def sensor_config(config: dict[str, Any]) -> SensorPath:
     adc = section.get("adc")
     converter = None
     if adc is not None:
-        if not isinstance(adc, dict) or set(adc) != {"bits", "range"} or not isinstance(adc["range"], dict) \
-                or not adc["range"]:
-            raise ParameterError(f"sensor.adc = {adc!r} must be null or {{bits, range: {{channel: full scale}}}} "
-                                 "with at least one channel")
+        if not isinstance(adc, dict) or not {"bits", "range"} <= set(adc) <= {"bits", "range", "overrange"} \
+                or not isinstance(adc["range"], dict) or not adc["range"]:
+            raise ParameterError(f"sensor.adc = {adc!r} must be null or {{bits, range: {{channel: full scale}}, "
+                                 "overrange (optional)}} with at least one channel")
+        overrange = adc.get("overrange", "refuse")
+        if overrange not in OVERRANGE:
+            raise ParameterError(f"sensor.adc.overrange = {overrange!r} must be one of {list(OVERRANGE)}")
         converter = Adc(check_integer("sensor.adc.bits", adc["bits"], 2, 32),
                         {str(c): check_range(f"sensor.adc.range.{c}", v, 0.0, low_open=True,
                                              unit="(unit of the channel)")
-                         for c, v in adc["range"].items()})
+                         for c, v in adc["range"].items()}, overrange)
     return SensorPath(tacho, path, converter)
 
 
@@ -183,5 +194,7 @@ def describe(sensor: SensorPath) -> str:
     if sensor.adc:
         ranges = ", ".join(f"`{c}` ±{v:g}" for c, v in sensor.adc.full_scale.items())
         parts.append(f"a {sensor.adc.bits}-bit converter quantises {ranges} (channel units) after the noise "
-                     "(gearlib.signals.adc; other channels unquantised)")
+                     "(gearlib.signals.adc; other channels unquantised)"
+                     + ("; a sample beyond the span is held at the rail, as a converter does, and counted in "
+                        "`adc_clipped_samples`" if sensor.adc.overrange == "clip" else ""))
     return "; ".join(parts)

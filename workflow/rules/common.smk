@@ -129,8 +129,12 @@ def baseline_records(variant):
 
 
 def every_run(pattern):
-    """``pattern`` (with ``{variant}``, ``{point}``, ``{specimen}``) for every run of every variant."""
-    return expand(pattern, variant=config["variants"], point=paramspace.instance_patterns, specimen=SPECIMENS)
+    """``pattern`` (with ``{variant}``, ``{point}``, ``{specimen}``) for every run of every variant: the
+    pitch crack's grid (``{point}`` a crack depth, torque and speed), then each tooth fault's (``fault~<case>``,
+    the torque and speed)."""
+    faulted = [f"fault~{case}/input_torque_Nm~{T}/speed_rpm~{n}" for case in FAULT_CASES for T, n in POINTS]
+    return expand(pattern, variant=config["variants"], point=[*paramspace.instance_patterns, *faulted],
+                  specimen=SPECIMENS)
 
 
 def physics_config(config):
@@ -160,7 +164,7 @@ def features_config(config):
 
 def dataset_config(config):
     """The experiment as the dataset card records it (not the benchmark or report settings)."""
-    keys = ("seed", "grid", "variants", "specimens", "features", "noise", "dataset", "fem")
+    keys = ("seed", "grid", "faults", "variants", "specimens", "features", "noise", "dataset", "fem")
     return {**physics_config(config), **{k: config[k] for k in keys}, "variant_sections": variant_sections(config)}
 
 

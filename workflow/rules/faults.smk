@@ -1,13 +1,12 @@
 # Each tooth fault of the configuration's faults section at each severity (gearlib.physics.faults), run
-# nominally (no specimen variation, no sensor noise) at the paper's operating point: its stiffness table
-# and its time response, one job per case, for reports/faults.html beside the paper's healthy run.
+# nominally (no specimen variation, no sensor noise) at the paper's operating point: its time response, one job
+# per case, for reports/faults.html beside the paper's healthy run (the stiffness tables: rule fault_stiffness).
 
 
 rule fault_run:
     input:
         config="data/paper/config.yaml",
     output:
-        stiffness="data/faults/{case}/stiffness.parquet",
         signals="data/faults/{case}/signals.parquet",
     params:
         case=lambda wildcards: FAULT_CASES[wildcards.case].to_dict(),
@@ -43,7 +42,7 @@ rule fault_fem:
 rule report_faults:
     input:
         fem=["data/faults/root_crack_fem.parquet"] if any(c.fault == "root_crack" for c in FAULT_CASES.values()) else [],
-        stiffness=expand("data/faults/{case}/stiffness.parquet", case=FAULT_CASES),
+        stiffness=expand("data/stiffness/faults/{case}.parquet", case=FAULT_CASES),
         signals=expand("data/faults/{case}/signals.parquet", case=FAULT_CASES),
         healthy_stiffness=stiffness_table(config, "0.0"),
         healthy_signals="data/paper/signals_0.0mm.parquet",

@@ -25,6 +25,8 @@ rule simulate:
         simulation=lambda wildcards: simulation_config(VARIANT_CONFIGS[wildcards.variant]),
         features=lambda wildcards: features_config(VARIANT_CONFIGS[wildcards.variant]),
         baseline=lambda wildcards: VARIANT_CONFIGS[wildcards.variant]["baseline"],
+        crack_depth_mm=lambda wildcards: float(wildcards.crack_depth_mm),
+        fault=None,
     threads: 2
     log:
         "data/logs/simulate/{variant}/crack_depth_mm~{crack_depth_mm}.log",
@@ -34,6 +36,31 @@ rule simulate:
         "../envs/gearlib.yaml"
     script:
         "../scripts/simulate.py"
+
+
+# The same job for a tooth fault of the faults section at one severity (gearlib.physics.faults): every operating
+# point and specimen of a variant with that fault on pinion tooth 0 and no pitch crack, from the case's stiffness
+# table (rule fault_stiffness), each run with its own torque and noise draws (gearlib.core.seeds.case_key).
+use rule simulate as simulate_fault with:
+    input:
+        stiffness="data/stiffness/faults/{case}.parquet",
+        baselines=lambda wildcards: baseline_records(wildcards.variant),
+    output:
+        signals=per_crack_depth("data/signals/{variant}/fault~{case}/{point}/specimen_{specimen}.parquet"),
+        features=per_crack_depth("data/features/{variant}/fault~{case}/{point}/specimen_{specimen}.parquet"),
+        windows=per_crack_depth("data/features/{variant}/fault~{case}/{point}/specimen_{specimen}_windows.parquet"),
+        records=per_crack_depth("data/features/{variant}/fault~{case}/{point}/specimen_{specimen}_records.parquet"),
+    params:
+        runs=crack_depth_runs(),
+        simulation=lambda wildcards: simulation_config(VARIANT_CONFIGS[wildcards.variant]),
+        features=lambda wildcards: features_config(VARIANT_CONFIGS[wildcards.variant]),
+        baseline=lambda wildcards: VARIANT_CONFIGS[wildcards.variant]["baseline"],
+        crack_depth_mm=0.0,
+        fault=lambda wildcards: FAULT_CASES[wildcards.case].to_dict(),
+    log:
+        "data/logs/simulate/{variant}/fault~{case}.log",
+    benchmark:
+        "data/benchmarks/simulate/{variant}/fault~{case}.tsv"
 
 
 # The baseline records of a variant (baseline.enabled): for each specimen and operating point a

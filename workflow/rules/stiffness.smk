@@ -39,3 +39,22 @@ rule stiffness:
         "../envs/gearlib.yaml"
     script:
         "../scripts/stiffness.py"
+
+
+# The mesh stiffness of a tooth fault of the faults section at one severity (gearlib.physics.faults): one table per
+# case, shared by every variant (their crack models differ in the pitch crack only), by the dataset's runs of that
+# case and by the fault page's nominal run.
+rule fault_stiffness:
+    output:
+        "data/stiffness/faults/{case}.parquet",
+    params:
+        config=physics_config(config),
+        case=lambda wildcards: FAULT_CASES[wildcards.case].to_dict(),
+    log:
+        "data/logs/stiffness/faults/{case}.log",
+    benchmark:
+        "data/benchmarks/stiffness/faults/{case}.tsv"
+    conda:
+        "../envs/gearlib.yaml"
+    script:
+        "../scripts/fault_stiffness.py"

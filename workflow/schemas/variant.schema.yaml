@@ -84,6 +84,9 @@ properties:
                 minProperties: 1
                 additionalProperties: {type: number, exclusiveMinimum: 0}
                 description: "{channel: R}: input span [-R, R] in the channel's unit"
+              overrange: {enum: [refuse, clip],
+                          description: "a sample beyond the span: refuse (an error; the default) or clip (held at the
+                            rail and counted in adc_clipped_samples)"}
 
   baseline:
     type: object

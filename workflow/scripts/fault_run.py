@@ -1,4 +1,4 @@
-"""One tooth fault at one severity (rule fault_run): its stiffness table and its nominal run at the paper's point."""
+"""One tooth fault at one severity (rule fault_run): its nominal run at the paper's operating point."""
 
 import sys
 
@@ -6,11 +6,9 @@ sys.stderr = open(snakemake.log[0], "w", buffering=1)
 
 from gearlib.dynamics.signal_file import write_simulation
 from gearlib.physics.faults import FaultCase
-from gearlib.physics.stiffness_table import write_stiffness_table
 
 case = FaultCase.from_metadata(snakemake.params.case)
 paper = snakemake.params.paper
-write_stiffness_table(snakemake.output.stiffness, 0.0, snakemake.input.config, fault=case)
 path = write_simulation(snakemake.output.signals, 0.0, paper["input_torque_Nm"], paper["speed_rpm"],
                         paper["duration_s"], config_path=snakemake.input.config, progress=False, fault=case)
-print(f"wrote {snakemake.output.stiffness} and {path}", file=sys.stderr)
+print(f"wrote {path}", file=sys.stderr)

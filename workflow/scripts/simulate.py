@@ -1,4 +1,5 @@
-"""Every run of one crack depth (rule simulate): signals, then features, windows and records; a diverging run fails the job."""
+"""Every run of one crack depth or tooth fault (rules simulate, simulate_fault): signals, then features, windows and
+records; a diverging run fails the job."""
 
 import sys
 import time
@@ -8,13 +9,14 @@ sys.stderr = open(snakemake.log[0], "w", buffering=1)
 import pandas as pd
 
 from gearlib.data.jobs import write_runs
+from gearlib.physics.faults import FaultCase
 
 start = time.perf_counter()
 table = pd.read_parquet(snakemake.input.stiffness)
 out = snakemake.output
 params = snakemake.params
 baselines = list(snakemake.input.baselines) or None  # in the order of params.runs (per_crack_depth)
-for rid, rows in write_runs(params.simulation, params.features, table, float(snakemake.wildcards.crack_depth_mm),
-                            params.runs, out.signals, out.features, out.windows, out.records, snakemake.threads,
-                            baselines):
+fault = FaultCase.from_metadata(params.fault) if params.fault else None
+for rid, rows in write_runs(params.simulation, params.features, table, params.crack_depth_mm, params.runs,
+                            out.signals, out.features, out.windows, out.records, snakemake.threads, baselines, fault):
     print(f"run {rid}: {rows} feature rows, {time.perf_counter() - start:.2f} s into the job", file=sys.stderr)
