@@ -77,23 +77,28 @@ simulation:
 
 # Tooth faults besides the pitch crack (gearlib.physics.faults), each on pinion tooth 0, with their severities
 # in the unit of the key. Every severity grid and parameter here is an assumption (no measured fault of this
-# pair exists), spread over the fault's allowed range on this pair; reports/faults.html shows each fault's
-# stiffness, its independent check, spectrum and indicators. Limits are checked before any work.
+# pair exists), spread over the fault's allowed range on this pair. Each case is a class of the dataset, run at
+# every torque, speed and specimen of the grid like a crack depth (one simulate job per variant and case, each
+# as costly as a crack depth's), and a section of reports/faults.html (its stiffness, its independent check,
+# spectrum and indicators). Two severities of each graded fault, the fewest a POD fit and a severity regression
+# take, to keep the default run short; config/faults-full.yaml has the UoC- and MCC5-like grids. Limits are
+# checked before any work.
 faults:
   tip_chip:
-    depth_mm: [0.6, 1.2, 1.8]      # h_chip, radial depth of the removed tip from the tip circle; allowed (0, 2.61) mm,
+    depth_mm: [0.6, 1.8]           # h_chip, radial depth of the removed tip from the tip circle; allowed (0, 2.61) mm,
                                    # down to the lowest contact point of the flank. UoC has five chipping
-                                   # severities (config/faults-full.yaml); three here
+                                   # severities (config/faults-full.yaml)
     width_fraction: 0.5            # w_chip / L: the chip covers half the face width from one end face
   spall:
-    length_mm: [0.5, 1.0, 1.5]     # l, the pit's extent up the profile (arc length of the involute); allowed up to
+    length_mm: [0.5, 1.5]          # l, the pit's extent up the profile (arc length of the involute); allowed up to
                                    # the tip, 2.17 mm from start_radius_mm
     start_radius_mm: 26.5          # r_s, radius of the pit's lower edge: in the dedendum just below the pitch circle
                                    # (r = 27 mm), where pitting starts on a driving pinion
     width_fraction: 0.5            # w_spall / L
   root_crack:                      # gearlib.physics.root_crack: from the base circle into the tooth (README: The root crack)
-    depth_mm: [0.3, 0.7, 1.1]      # q; allowed up to the centreline (1.58 mm at 70 deg). Assumption: the pitch crack's
-                                   # depths of the default grid, for a crack of the same size at the root
+    depth_mm: [0.3, 1.1]           # q; allowed up to the centreline (1.58 mm at 70 deg). Assumption: the pitch crack's
+                                   # smallest and largest depths of the default grid, for a crack of the same size at
+                                   # the root
     angle_deg: 70.0                # nu, to the tooth centreline. Assumption (no measured path for this pair): 20 deg off
                                    # the normal to the centreline, the README's PEM-against-FE table
     width_fraction: 1.0            # w / L: through the whole width, where the plane FE checks it

@@ -25,6 +25,7 @@ import pytest
 import yaml
 
 from gearlib.core.io import sha256
+from gearlib.physics.faults import fault_cases
 from gearlib.signals.features import FEATURE_NAMES
 from gearlib.core.io import read_units
 
@@ -81,7 +82,8 @@ def noise_levels_of(config):
 
 def test_dataset_is_complete_and_finite(run, test_config):
     grid, feat = test_config["grid"], test_config["features"]
-    n_runs = (len(test_config["variants"]) * len(grid["crack_depth_mm"]) * len(grid["input_torque_Nm"])
+    cases = fault_cases(test_config)
+    n_runs = (len(test_config["variants"]) * (len(grid["crack_depth_mm"]) + len(cases)) * len(grid["input_torque_Nm"])
               * len(grid["speed_rpm"]) * test_config["specimens"]["count"])
     features = pd.read_parquet(run / "data/dataset/features.parquet")
     from gearlib.core.variants import variant_config
@@ -102,7 +104,11 @@ def test_dataset_is_complete_and_finite(run, test_config):
     assert set(FEATURE_NAMES) <= set(numeric.columns)
     assert np.isfinite(numeric.to_numpy()).all()
     assert not features.isna().any().any()
-    assert features.groupby("crack_depth_mm")["label"].nunique().eq(1).all()
+    assert features.groupby(["fault", "severity"])["label"].nunique().eq(1).all()
+    # every tooth fault of the faults section is a class, at every grid point of every variant, without a pitch crack
+    faulted = features[~features["fault"].isin(["healthy", "pitch_crack"])]
+    assert set(faulted["label_name"]) == {c.name for c in cases} and set(faulted["crack_depth_mm"]) == {0.0}
+    assert faulted.groupby("label_name")["run_id"].nunique().eq(n_runs // (len(grid["crack_depth_mm"]) + len(cases))).all()
     # every variant holds every specimen at every grid point: the same specimen throughout its growth history
     per_specimen = features.groupby(["variant", "specimen"])["run_id"].nunique()
     assert sorted(per_specimen.index.get_level_values("variant").unique()) == sorted(test_config["variants"])

@@ -310,10 +310,10 @@ properties:
                      description: "storage type of the raw windows"}
 
   faults:
-    type: object
+    type: [object, "null"]
     additionalProperties: false
     description: "tooth faults besides the pitch crack, on pinion tooth 0 (gearlib.physics.faults); limits that
-      depend on the geometry are checked by gearlib.physics.faults.fault_cases"
+      depend on the geometry are checked by gearlib.physics.faults.fault_cases; null: none"
     properties:
       tip_chip:
         type: object
