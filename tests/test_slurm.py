@@ -21,6 +21,8 @@ import pytest
 import yaml
 
 from gearlib.core.io import sha256
+from gearlib.core.parameters import load_config
+from gearlib.physics.faults import fault_cases
 from gearlib.slurm import SINFO, ClusterError, Partition, Request, check, parse_sinfo, time_limit_minutes
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -157,30 +159,35 @@ def test_profile_on_slurm_gives_the_local_bytes_and_survives_scancel(cluster, lo
     assert dataset_files(cwd) == dataset_files(local_run)
 
     # Grouped as the profile says: one submission per crack depth (its stiffness job and the
-    # simulate job of each variant), running one job at a time (`cores`): CPUs, memory and the
-    # runtimes in series.
+    # simulate job of each variant) and per tooth fault case (its table and its simulate jobs), running
+    # one job at a time (`cores`): CPUs, memory and the runtimes in series.
     profile = yaml.safe_load((ROOT / "profiles/slurm/config.yaml").read_text())
-    assert {"stiffness=depth", "simulate=depth"} <= set(profile["groups"])
+    assert {"stiffness=depth", "simulate=depth", "fault_stiffness=depth", "simulate_fault=depth"} <= set(profile["groups"])
     cores, mem_mb = profile["cores"], profile["default-resources"]["mem_mb"]
-    test_config = yaml.safe_load((ROOT / "config/test.yaml").read_text())
-    variants = test_config.get("variants") or yaml.safe_load((ROOT / "config/config.yaml").read_text())["variants"]
+    test_config = load_config(ROOT / "config/test.yaml")
+    variants = test_config["variants"]
     resources = profile["set-resources"]
-    runtime = resources["stiffness"]["runtime"] + len(variants) * resources["simulate"]["runtime"]
-    depths = test_config["grid"]["crack_depth_mm"]
+    depths, cases = test_config["grid"]["crack_depth_mm"], fault_cases(test_config)
     cpus = min(cores, 2)  # the most threads of a rule in the group: simulate's 2
-    expected = (cpus, f"{cpus * mem_mb}M", runtime)
+    expected = {
+        "rule_depth_simulate_stiffness": (cpus, f"{cpus * mem_mb}M", resources["stiffness"]["runtime"]
+                                          + len(variants) * resources["simulate"]["runtime"]),
+        "rule_depth_fault_stiffness_simulate_fault": (cpus, f"{cpus * mem_mb}M", resources["fault_stiffness"]["runtime"]
+                                                      + len(variants) * resources["simulate_fault"]["runtime"])}
     jobs = records(cwd)
-    groups = [r for r in jobs if r["comment"] == "rule_depth_simulate_stiffness"]
-    assert not [r for r in jobs if r["comment"].startswith(("rule_simulate", "rule_stiffness"))]
+    groups = [r for r in jobs if r["comment"] in expected]
+    assert not [r for r in jobs if r["comment"].startswith(("rule_simulate", "rule_stiffness", "rule_fault_stiffness"))]
     killed_row = next(r for r in groups if r["id"] == killed)
     assert killed_row["state"] == "CANCELLED"
     finished = [r for r in groups if r["id"] != killed]
     assert all(r["state"] == "COMPLETED" for r in finished)
-    assert len(finished) == len(depths)
-    assert all((int(r["cpus"]), r["mem"], time_limit_minutes(r["time_limit"])) == expected for r in groups)
-    # The killed submission came back once: one more submission than crack depths.
-    assert len(groups) == len(depths) + 1
-    assert text.count("Group job depth") == len(depths) + 1
+    assert sorted(r["comment"] for r in finished) == sorted(
+        ["rule_depth_simulate_stiffness"] * len(depths) + ["rule_depth_fault_stiffness_simulate_fault"] * len(cases))
+    assert all((int(r["cpus"]), r["mem"], time_limit_minutes(r["time_limit"])) == expected[r["comment"]]
+               for r in groups)
+    # The killed submission came back once: one more submission than crack depths and fault cases.
+    assert len(groups) == len(depths) + len(cases) + 1
+    assert text.count("Group job depth") == len(depths) + len(cases) + 1
     assert "Trying to restart job" in text
 
 

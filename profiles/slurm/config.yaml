@@ -25,6 +25,10 @@ set-resources:
     runtime: 3                  # a job takes about 3 s (1 s of it start-up)
   simulate:
     runtime: 10                 # every run of one variant and crack depth: about 15 s on the default grid (27 runs)
+  fault_stiffness:
+    runtime: 3                  # a job takes 3 to 9 s
+  simulate_fault:
+    runtime: 10                 # every run of one variant and tooth fault: as a crack depth's
   dataset:
     mem_mb: 4000                # holds every window of the dataset in memory
     runtime: 20
@@ -46,3 +50,5 @@ groups:
   - fem_crack=depth
   - stiffness=depth
   - simulate=depth
+  - fault_stiffness=depth       # likewise one submission per tooth fault case: its table and its simulate jobs
+  - simulate_fault=depth
