@@ -18,27 +18,40 @@ FS_HZ = 4000.0
 
 
 def synthetic(depths=(0.0, 0.5, 1.1), torques=(20.0, 60.0), speeds=(1000.0, 1500.0), specimens=3,
-              windows=3, snrs=(30.0, 10.0), effect=2.0, seed=0, raw=False, effect_channel=0, variant="realistic"):
+              windows=3, snrs=(30.0, 10.0), effect=2.0, seed=0, raw=False, effect_channel=0, variant="realistic",
+              faults=None, fingerprint=1.0):
     """A long features table (and raw windows) like data/dataset's, with a known structure.
 
-    Each run gets a random offset per (channel, feature) of std 1 (its "fingerprint": specimen
+    Each run gets a random offset per (channel, feature) of std ``fingerprint`` (1 by default: specimen
     scatter), each window a jitter of std 0.2, and the features of channel ``effect_channel`` (the
     first by default) shift by ``effect * q``; the draws do not depend on the effect. Raw windows carry a mesh-order (36) sine modulated at order 1 with depth q.
+
+    ``faults`` (fault type -> (severities, unit, channel or None, effect per unit severity)) adds, after
+    the pitch-crack runs (whose draws it leaves alone), the runs of tooth faults at every grid point:
+    crack depth 0, the fault's features of ``channel`` shifted by ``effect * severity`` (None: no
+    signature at all), and the table gets the dataset's ``fault``, ``severity`` and ``severity_unit``.
     """
     rng = np.random.default_rng(seed)
     rows, wrows = [], []
-    for q, T, n, r in itertools.product(depths, torques, speeds, range(specimens)):
-        run = f"q{q}-T{T}-n{n}-r{r}"
-        fingerprint = rng.normal(0.0, 1.0, (len(CHANNELS), len(FEATURES)))
-        shift = effect * q * (np.arange(len(CHANNELS)) == effect_channel)[:, None]
+    cases = [("healthy" if q == 0 else "pitch_crack", q, "" if q == 0 else "mm", q, effect_channel, effect)
+             for q in depths]
+    cases += [(f, s, unit, 0.0, channel, size) for f, (values, unit, channel, size) in (faults or {}).items()
+              for s in values]
+    for (fault, s, unit, q, channel, size), T, n, r in itertools.product(cases, torques, speeds, range(specimens)):
+        run = f"q{q}-T{T}-n{n}-r{r}" if fault in ("healthy", "pitch_crack") else f"{fault}_{s}{unit}-T{T}-n{n}-r{r}"
+        offset = fingerprint * rng.normal(0.0, 1.0, (len(CHANNELS), len(FEATURES)))
+        shift = (size * s * (np.arange(len(CHANNELS)) == channel)[:, None] if channel is not None
+                 else np.zeros((len(CHANNELS), 1)))
+        tags = {"fault": fault, "severity": float(s), "severity_unit": unit} if faults is not None else {}
         for w in range(windows):
             jitter = rng.normal(0.0, 0.2, (len(CHANNELS), len(FEATURES)))
             for snr in snrs:
                 noise = rng.normal(0.0, 10 ** (-snr / 20), jitter.shape)
-                values = fingerprint + jitter + noise + shift
+                values = offset + jitter + noise + shift
                 for c, ch in enumerate(CHANNELS):
                     keys = dict(run_id=run, window_id=w, variant=variant, crack_depth_mm=q, input_torque_Nm=T,
-                                speed_rpm=n, specimen=r, noise_level=snr_label(snr), channel=ch, label=int(q > 0))
+                                speed_rpm=n, specimen=r, noise_level=snr_label(snr), channel=ch,
+                                label=int(fault != "healthy"), **tags)
                     feats = {f: (np.exp(v) if f in POSITIVE else v) for f, v in zip(FEATURES, values[c])}
                     rows.append({**keys, **feats})
                     if raw:

@@ -38,7 +38,9 @@ from gearlib.core.progress import progress
 from gearlib.ml.config import BenchmarkConfig, Experiment
 from gearlib.ml.inputs import WideTable
 from gearlib.ml.models import (
+    FAULT_TASKS,
     MODELS,
+    REGRESSION_TASKS,
     SPECTRUM_MODELS,
     TASKS,
     build_model,
@@ -82,12 +84,12 @@ def plan(cfg: BenchmarkConfig, levels: Sequence[str], channels: Sequence[str]) -
 
 def _unit_order(key: tuple) -> tuple:
     task, model, protocol, cs, lv = key
-    return (TASKS.index(task), MODELS.index(model), PROTOCOLS.index(protocol), cs, noise_rank(lv))
+    return ((*TASKS, *FAULT_TASKS).index(task), MODELS.index(model), PROTOCOLS.index(protocol), cs, noise_rank(lv))
 
 
 def _scores(task: str, y_true: np.ndarray, y_pred: np.ndarray, score: np.ndarray | None = None) -> dict[str, float]:
     nan = float("nan")
-    if task == "regression":
+    if task in REGRESSION_TASKS:  # mae_mm: the crack depth's; fault_severity's in its fault's unit
         return {"accuracy": nan, "balanced_accuracy": nan, "f1_macro": nan, "roc_auc": nan,
                 "mae_mm": float(mean_absolute_error(y_true, y_pred)), "r2": float(r2_score(y_true, y_pred))}
     both = score is not None and np.unique(y_true).size == 2
@@ -117,7 +119,7 @@ def _run_fold(unit: _Unit, fold, X_train, y_train, g_train, tests, classes, cfg,
             "n_train": int(len(y_train)), "n_test": int(len(y_test)), **_scores(unit.task, y_test, y_pred, score),
             "best_params": jsonable_params(params), "fit_time_s": fit_time, "predict_time_s": predict_time,
         })
-        if unit.task != "regression":
+        if unit.task not in REGRESSION_TASKS:
             cm = confusion_matrix(y_test, y_pred, labels=classes)
             for (i, true), (j, pred) in product(enumerate(classes), enumerate(classes)):
                 confusion_rows.append({
@@ -181,7 +183,7 @@ def evaluate(cfg: BenchmarkConfig, features: WideTable, spectra: WideTable | Non
             splits_cache[key] = outer_splits(source.block(source.levels()[0], "all")[0], protocol,
                                              cfg.outer_folds, cfg.seed)
         y_all = task_target(meta_train, unit.task)
-        classes = np.unique(task_target(features.meta, unit.task)) if unit.task != "regression" else None
+        classes = np.unique(task_target(features.meta, unit.task)) if unit.task not in REGRESSION_TASKS else None
         X_train_np = X_train_all.to_numpy(float)
         columns = list(X_train_all.columns) if source.with_conditions else None
         runs = meta_train["run_id"].to_numpy()

@@ -238,47 +238,57 @@ def run_job(job: _Job, cfg: DetectionConfig, bench: BenchmarkConfig, meta: pd.Da
                       protocol=PROTOCOL[job.family], noise_level=job.noise_level)
 
 
-def detection_metrics(detections: pd.DataFrame, alphas: Sequence[float]) -> pd.DataFrame:
+def detection_metrics(detections: pd.DataFrame, alphas: Sequence[float], severity: str = "crack_depth_mm",
+                      unit: str = "mm") -> pd.DataFrame:
     """Per detector, noise level and target false-alarm rate: pooled test metrics.
 
     Columns: :data:`DETECTOR_KEYS`, ``fa_target``, ``false_alarm_rate`` (healthy test windows
     alarmed), ``detection_rate`` (cracked test windows alarmed), ``balanced_accuracy`` (their
     mean complement, (1 - FAR + DR) / 2), ``roc_auc`` (mean over folds of the fold's ROC AUC:
     scores of different folds come from different fits), and ``recall_<q>mm`` per crack depth.
+
+    ``severity`` names the column that is 0 on healthy windows and the fault's size on the others,
+    ``unit`` its unit in the recall columns' names (``recall_<s><unit>``): the crack depth [mm] by
+    default, ``severity`` for the windows of one fault type and the healthy ones
+    (:mod:`gearlib.ml.fault_types`).
     """
     out = []
     for key, g in detections.groupby(DETECTOR_KEYS, sort=False):
-        cracked = g["crack_depth_mm"].to_numpy() > 0
-        aucs = [roc_auc_score(f["crack_depth_mm"] > 0, f["score"]) for _, f in g.groupby("fold")
-                if 0 < (f["crack_depth_mm"] > 0).sum() < len(f)]
+        cracked = g[severity].to_numpy() > 0
+        # arrays, not Series: the same AUC, without scikit-learn's dataframe checks (most of its time here)
+        aucs = [roc_auc_score(f[severity].to_numpy() > 0, f["score"].to_numpy()) for _, f in g.groupby("fold")
+                if 0 < (f[severity] > 0).sum() < len(f)]
         for a in alphas:
             alarm = g[alarm_column(a)].to_numpy()
             far, dr = float(alarm[~cracked].mean()), float(alarm[cracked].mean())
             row = dict(zip(DETECTOR_KEYS, key), fa_target=a, false_alarm_rate=far, detection_rate=dr,
                        balanced_accuracy=(1.0 - far + dr) / 2.0, roc_auc=float(np.mean(aucs)) if aucs else np.nan)
-            for q, r in g.assign(alarm=alarm).groupby("crack_depth_mm")["alarm"].mean().items():
+            for q, r in g.assign(alarm=alarm).groupby(severity)["alarm"].mean().items():
                 if q > 0:
-                    row[f"recall_{q:g}mm"] = float(r)
+                    row[f"recall_{q:g}{unit}"] = float(r)
             out.append(row)
     return pd.DataFrame(out)
 
 
 def pod_table(detections: pd.DataFrame, alphas: Sequence[float], link: str = "logit",
-              scale: str = "log") -> pd.DataFrame:
+              scale: str = "log", severity: str = "crack_depth_mm", suffix: str = "_mm") -> pd.DataFrame:
     """Hit/miss POD fit per detector, noise level and target false-alarm rate (:func:`gearlib.ml.pod.fit_pod`).
 
     Each cracked test window is one inspection (each is tested once, in its outer fold). Columns:
     :data:`DETECTOR_KEYS`, ``fa_target``, ``status``, ``a90_mm``, ``a90_95_mm``,
     ``bracket_low_mm``/``bracket_high_mm`` (separated data), ``b0``, ``b1``.
+
+    ``severity`` names the size the POD is fitted against (0 on healthy windows, which are left
+    out), ``suffix`` the ending of the columns in its unit: the crack depth [mm] by default.
     """
     out = []
-    cracked = detections[detections["crack_depth_mm"] > 0]
+    cracked = detections[detections[severity] > 0]
     for key, g in cracked.groupby(DETECTOR_KEYS, sort=False):
         for a in alphas:
-            f = pod.fit_pod(g["crack_depth_mm"].to_numpy(), g[alarm_column(a)].to_numpy(), link, scale)
+            f = pod.fit_pod(g[severity].to_numpy(), g[alarm_column(a)].to_numpy(), link, scale)
             out.append({**dict(zip(DETECTOR_KEYS, key)), "fa_target": a, "status": f.status,
-                        "a90_mm": f.a90, "a90_95_mm": f.a90_95, "bracket_low_mm": f.bracket[0],
-                        "bracket_high_mm": f.bracket[1], "b0": f.b0, "b1": f.b1, "link": link, "scale": scale})
+                        f"a90{suffix}": f.a90, f"a90_95{suffix}": f.a90_95, f"bracket_low{suffix}": f.bracket[0],
+                        f"bracket_high{suffix}": f.bracket[1], "b0": f.b0, "b1": f.b1, "link": link, "scale": scale})
     return pd.DataFrame(out)
 
 

@@ -9,6 +9,8 @@ the same tables (:func:`headline_table`, :func:`capability_table`), sentence
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 import pandas as pd
 
@@ -18,32 +20,49 @@ from gearlib.ml.config import DetectionConfig
 from gearlib.ml.detection import DETECTOR_KEYS, best_detectors, recall_columns
 
 
-def a90_text(row) -> str:
+@dataclass(frozen=True)
+class Sizes:
+    """How the a90 texts name what a POD is fitted against: its unit, the ending of the POD table's
+    columns in that unit, the size (singular, plural) and the fault."""
+
+    unit: str = "mm"
+    suffix: str = "_mm"
+    size: str = "depth"
+    sizes: str = "depths"
+    fault: str = "crack"
+
+
+CRACK_DEPTH = Sizes()
+"""The pitch crack's depth [mm] (:func:`gearlib.ml.detection.pod_table`'s default columns)."""
+
+
+def a90_text(row, sizes: Sizes = CRACK_DEPTH) -> str:
     """a90 of a POD row as a table cell, never extrapolated (see :data:`gearlib.ml.pod.STATUSES`)."""
-    depths = "tested depths"
+    depths, u, x = f"tested {sizes.sizes}", f" {sizes.unit}" if sizes.unit else "", sizes.suffix
     if row["status"] == "fitted":
-        return f"{row['a90_mm']:.3f}"
+        return f"{row['a90' + x]:.3f}"
     if row["status"] == "separated":
-        if not np.isfinite(row["bracket_high_mm"]):
+        if not np.isfinite(row["bracket_high" + x]):
             return f"not reached inside the {depths} (hits and misses separate)"
-        if not np.isfinite(row["bracket_low_mm"]):  # 90 % found already at the shallowest depth
-            return f"≤ {row['bracket_high_mm']:g} mm, the smallest tested depth (hits and misses separate)"
-        return f"in ({row['bracket_low_mm']:g}, {row['bracket_high_mm']:g}] mm (hits and misses separate)"
+        if not np.isfinite(row["bracket_low" + x]):  # 90 % found already at the shallowest depth
+            return f"≤ {row['bracket_high' + x]:g}{u}, the smallest tested {sizes.size} (hits and misses separate)"
+        return f"in ({row['bracket_low' + x]:g}, {row['bracket_high' + x]:g}]{u} (hits and misses separate)"
     if row["status"] == "all_hit":
-        return "≤ smallest tested depth (every crack found)"
+        return f"≤ smallest tested {sizes.size} (every {sizes.fault} found)"
     if row["status"] == "below_grid":
-        return "< smallest tested depth"
+        return f"< smallest tested {sizes.size}"
     if row["status"] == "beyond_grid":
         return f"not reached inside the {depths}"
     if row["status"] == "not_increasing":
-        return "POD does not rise with depth"
-    return "no crack found"
+        return f"POD does not rise with {sizes.size}"
+    return f"no {sizes.fault} found"
 
 
-def a90_95_text(row) -> str:
+def a90_95_text(row, sizes: Sizes = CRACK_DEPTH) -> str:
     """a90/95 of a POD row as a table cell."""
     if row["status"] in ("fitted", "below_grid"):
-        return f"{row['a90_95_mm']:.3f}" if np.isfinite(row["a90_95_mm"]) else "beyond the tested depths"
+        bound = row["a90_95" + sizes.suffix]
+        return f"{bound:.3f}" if np.isfinite(bound) else f"beyond the tested {sizes.sizes}"
     return "—"
 
 

@@ -7,6 +7,10 @@ spectrum model, the log amplitude spectrum of each channel's raw window at integ
 pinion revolutions (a tacho window a few samples more), so shaft order k falls on an exact FFT bin
 (or the bin nearest it) whatever the speed: the same column means the same physical line (mesh
 order z1, its sidebands z1 ± k) in every row.
+
+Every row carries its fault (:data:`FAULT_COLUMNS`): a table of the pitch crack only, made before
+the dataset had tooth faults, gets them from its crack depth (:func:`fault_columns`), and
+:func:`pitch_crack_rows` selects the healthy and pitch-crack rows the crack-depth benchmark runs on.
 """
 
 from __future__ import annotations
@@ -20,10 +24,16 @@ from scipy.signal import resample
 
 from gearlib.core.noise_levels import clean_first
 from gearlib.core.parameters import ParameterError
+from gearlib.physics.faults import HEALTHY, PITCH_CRACK
 from gearlib.signals.spectrum import order_spectrum
 
 KEYS = ("noise_level", "run_id", "window_id")
 META_COLUMNS = ("run_id", "window_id", "noise_level", "crack_depth_mm", "input_torque_Nm", "speed_rpm", "specimen")
+FAULT_COLUMNS = ("fault", "severity", "severity_unit")
+"""A row's fault type (:data:`gearlib.physics.faults.FAULT_CLASSES`), its severity in its unit
+(0 healthy; the crack depth q [mm] of the pitch crack) and that unit."""
+PITCH_CRACK_FAULTS = (HEALTHY, PITCH_CRACK)
+"""The faults of the crack-depth benchmark (and of every table made before the tooth faults)."""
 #: Operating-condition columns appended to the feature matrix for the baseline step, which drops them.
 CONDITION_COLUMNS = ("speed_rpm", "input_torque_Nm")
 
@@ -44,6 +54,18 @@ class WideTable:
     def levels(self) -> list[str]:
         """Noise levels (labels), the cleanest first."""
         return clean_first(self.meta["noise_level"])
+
+    def of_faults(self, faults) -> "WideTable":
+        """The rows of runs of ``faults`` (a fault is a run's, so every level keeps the same rows)."""
+        return self._rows(self.meta["fault"].isin(list(faults)).to_numpy())
+
+    def at_levels(self, levels) -> "WideTable":
+        """The rows of noise levels ``levels``."""
+        return self._rows(self.meta["noise_level"].isin(list(levels)).to_numpy())
+
+    def _rows(self, rows: np.ndarray) -> "WideTable":
+        return WideTable(self.meta.loc[rows].reset_index(drop=True), self.X.loc[rows].reset_index(drop=True),
+                         self.channels, self.with_conditions)
 
     def block(self, noise_level: str, channel_set: str) -> tuple[pd.DataFrame, pd.DataFrame]:
         """Meta and feature columns of one noise level and channel set (``"all"`` or a channel).
@@ -67,6 +89,30 @@ class WideTable:
         return meta, X
 
 
+def fault_columns(table: pd.DataFrame) -> pd.DataFrame:
+    """:data:`FAULT_COLUMNS` of every row of ``table``: its own, or for a table without them (of the
+    pitch crack only) from ``crack_depth_mm`` [mm]: healthy at 0 (severity 0, no unit), else the pitch
+    crack of severity q [mm]."""
+    if "fault" in table.columns:
+        return table[list(FAULT_COLUMNS)]
+    q = table["crack_depth_mm"].to_numpy(float)
+    return pd.DataFrame({"fault": np.where(q > 0, PITCH_CRACK, HEALTHY), "severity": q,
+                         "severity_unit": np.where(q > 0, "mm", "")}, index=table.index)
+
+
+def pitch_crack_rows(table: pd.DataFrame) -> pd.DataFrame:
+    """The healthy and pitch-crack rows of a dataset table (all of a table without a ``fault``
+    column), in their order: what the crack-depth benchmark runs on."""
+    if "fault" not in table.columns:
+        return table
+    return table[table["fault"].isin(PITCH_CRACK_FAULTS).to_numpy()]
+
+
+def other_faults(table: pd.DataFrame) -> list[str]:
+    """The faults of ``table`` besides healthy and the pitch crack, in order of appearance."""
+    return [f for f in pd.unique(fault_columns(table)["fault"]) if f not in PITCH_CRACK_FAULTS]
+
+
 def wide_table(long: pd.DataFrame, value_columns: Sequence[str], with_conditions: bool = False) -> WideTable:
     """Pivot a long table (one row per window, channel, noise level) to one row per window.
 
@@ -74,7 +120,8 @@ def wide_table(long: pd.DataFrame, value_columns: Sequence[str], with_conditions
     ----------
     long : DataFrame
         Columns :data:`META_COLUMNS`, ``channel`` and ``value_columns``, every window with the
-        same channels (one dataset variant: variants may differ in their sensor channels).
+        same channels (one dataset variant: variants may differ in their sensor channels), and
+        :data:`FAULT_COLUMNS` where the table has them.
     value_columns : sequence of str
         Per-channel values to spread into ``<channel>__<value>`` columns.
     with_conditions : bool
@@ -83,6 +130,7 @@ def wide_table(long: pd.DataFrame, value_columns: Sequence[str], with_conditions
     Returns
     -------
     WideTable
+        ``meta`` holds :data:`META_COLUMNS` and :data:`FAULT_COLUMNS` (:func:`fault_columns`).
     """
     missing = [c for c in (*META_COLUMNS, "channel", *value_columns) if c not in long.columns]
     if missing:
@@ -97,8 +145,10 @@ def wide_table(long: pd.DataFrame, value_columns: Sequence[str], with_conditions
         raise ParameterError("benchmark input: some window lacks a channel or holds NaN values")
     wide.columns = [f"{ch}__{name}" for name, ch in wide.columns]
     wide = wide[[f"{ch}__{name}" for ch in channels for name in value_columns]].sort_index()
-    meta = (long.groupby(list(KEYS), sort=True)[[c for c in META_COLUMNS if c not in KEYS]].first()
-            .loc[wide.index].reset_index())
+    carried = [c for c in (*META_COLUMNS, *FAULT_COLUMNS) if c not in KEYS and c in long.columns]
+    meta = long.groupby(list(KEYS), sort=True)[carried].first().loc[wide.index].reset_index()
+    if "fault" not in meta.columns:
+        meta = pd.concat([meta, fault_columns(meta)], axis=1)
     keys_per_level = [g[["run_id", "window_id"]].to_numpy().tolist() for _, g in meta.groupby("noise_level", sort=True)]
     if any(k != keys_per_level[0] for k in keys_per_level[1:]):
         raise ParameterError("benchmark input: noise levels do not all hold the same (run, window) rows")
@@ -116,7 +166,7 @@ def spectrum_long_table(windows: pd.DataFrame, n_orders: int) -> pd.DataFrame:
         order_spectrum(np.asarray(s), fs, v, n_orders)
         for s, fs, v in zip(windows["samples"], windows["fs_hz"], windows["speed_rpm"])
     ])
-    out = windows[[*META_COLUMNS, "channel"]].reset_index(drop=True)
+    out = windows[_carried(windows)].reset_index(drop=True)
     return pd.concat([out, pd.DataFrame(spectra, columns=names)], axis=1)
 
 
@@ -148,5 +198,11 @@ def resampled_long_table(windows: pd.DataFrame, n_samples: int | None = None) ->
     names = [f"s_{k}" for k in range(n)]
     samples = np.vstack([np.asarray(s, dtype=float) if len(s) == n else resample(np.asarray(s, dtype=float), n)
                          for s in windows["samples"]])
-    out = windows[[*META_COLUMNS, "channel"]].reset_index(drop=True)
+    out = windows[_carried(windows)].reset_index(drop=True)
     return pd.concat([out, pd.DataFrame(samples, columns=names)], axis=1), names
+
+
+def _carried(windows: pd.DataFrame) -> list[str]:
+    """The columns of a raw-window table its long tables keep: :data:`META_COLUMNS`, ``channel`` and
+    :data:`FAULT_COLUMNS` where it has them."""
+    return [*META_COLUMNS, "channel", *(c for c in FAULT_COLUMNS if c in windows.columns)]

@@ -1,16 +1,26 @@
 """The benchmark's models: tasks and their targets, the pipelines, their fitting, the detectors' estimators.
 
-Three tasks on the labelled dataset (``data/dataset/``):
+Three tasks on the healthy and pitch-crack rows of the labelled dataset (``data/dataset/``):
 
 ``detection``
-    Healthy (crack depth 0) against cracked; binary classification.
+    Healthy against faulty; binary classification.
 ``severity``
     One class per crack depth (class label = depth in µm); multiclass classification.
 ``regression``
     Crack depth q [mm]; regression scored by MAE [mm] and R².
 
-Targets are derived from ``crack_depth_mm`` (not from the dataset's ``label`` column), so all
-three tasks share one unambiguous definition: healthy means q = 0.
+and two of the fault-type benchmark (:mod:`gearlib.ml.fault_types`, :data:`FAULT_TASKS`), on rows of
+every fault:
+
+``fault_type``
+    The fault (class label = its index in :data:`gearlib.physics.faults.FAULT_CLASSES`, 0 healthy);
+    multiclass classification.
+``fault_severity``
+    The severity in its fault's unit, on the rows of one fault and the healthy ones; regression.
+
+Targets are derived from ``crack_depth_mm`` and the fault columns (:func:`gearlib.ml.inputs.fault_columns`),
+not from the dataset's ``label`` column, so every task shares one unambiguous definition of
+healthy: fault ``healthy``, which is crack depth 0 in a table of the pitch crack only.
 
 Models are scikit-learn pipelines with everything fitted inside them: on the feature table the
 first step, :class:`TrainingBaseline`, re-normalises NA4 and NB4 by baseline variances of the
@@ -50,11 +60,16 @@ from sklearn.preprocessing import StandardScaler
 from sklearn.svm import SVC, SVR, OneClassSVM
 
 from gearlib.core.parameters import ParameterError
-from gearlib.ml.inputs import CONDITION_COLUMNS
+from gearlib.ml.inputs import CONDITION_COLUMNS, PITCH_CRACK_FAULTS, fault_columns
 from gearlib.ml.protocols import depth_class_um, inner_cv
+from gearlib.physics.faults import FAULT_CLASSES, HEALTHY
 
 TASKS = ("detection", "severity", "regression")
-"""Benchmark tasks."""
+"""Tasks of the crack-depth benchmark (its experiments)."""
+FAULT_TASKS = ("fault_type", "fault_severity")
+"""Tasks of the fault-type benchmark (:mod:`gearlib.ml.fault_types`)."""
+REGRESSION_TASKS = ("regression", "fault_severity")
+"""The tasks with a continuous target (the others are classifications)."""
 
 MODELS = ("dummy", "linear", "knn", "svm_rbf", "random_forest", "hist_gb", "spectrum_linear")
 """Model names. ``linear`` is logistic regression for classification and ridge for regression;
@@ -66,7 +81,8 @@ ONE_CLASS = ("mahalanobis", "isolation_forest", "one_class_svm", "elliptic_envel
 RIDGE_ALPHAS = np.logspace(-3, 3, 10)
 """Ridge penalties searched by ``minirocket``'s classifier (the MiniRocket paper's grid)."""
 _SEARCH_SCORING = {"detection": "balanced_accuracy", "severity": "balanced_accuracy",
-                   "regression": "neg_mean_absolute_error"}
+                   "regression": "neg_mean_absolute_error", "fault_type": "balanced_accuracy",
+                   "fault_severity": "neg_mean_absolute_error"}
 
 
 # ---------------------------------------------------------------------------------------------
@@ -137,21 +153,40 @@ class TrainingBaseline(TransformerMixin, BaseEstimator):
 # ---------------------------------------------------------------------------------------------
 
 def task_target(meta: pd.DataFrame, task: str) -> np.ndarray:
-    """Target of ``task`` for each row: 0/1 (detection), depth in µm (severity), depth in mm."""
-    depth_mm = meta["crack_depth_mm"].to_numpy(float)
+    """Target of ``task`` for each row: 0/1 (detection: any fault), depth in µm (severity), depth in
+    mm (regression), the fault's index in :data:`gearlib.physics.faults.FAULT_CLASSES` (fault_type), the
+    severity in its fault's unit (fault_severity).
+
+    The crack-depth tasks ``severity`` and ``regression`` are refused on rows of other faults (whose
+    crack depth is 0 without their being healthy), ``fault_severity`` on rows of more than one fault
+    besides healthy (severities in different units).
+    """
+    faults = fault_columns(meta)
+    fault = faults["fault"].to_numpy()
     if task == "detection":
-        return (depth_mm > 0).astype(np.int64)
-    if task == "severity":
-        return depth_class_um(depth_mm)
-    if task == "regression":
-        return depth_mm
-    raise ParameterError(f"benchmark task must be one of {TASKS}, got {task!r}")
+        return (fault != HEALTHY).astype(np.int64)
+    if task in ("severity", "regression"):
+        other = sorted(set(fault) - set(PITCH_CRACK_FAULTS))
+        if other:
+            raise ParameterError(f"benchmark task {task!r} is the pitch crack's depth; the rows hold faults {other}")
+        depth_mm = meta["crack_depth_mm"].to_numpy(float)
+        return depth_class_um(depth_mm) if task == "severity" else depth_mm
+    if task == "fault_type":
+        return faults["fault"].map(FAULT_CLASSES.index).to_numpy(np.int64)
+    if task == "fault_severity":
+        kinds = sorted(set(fault) - {HEALTHY})
+        if len(kinds) > 1:
+            raise ParameterError(f"benchmark task 'fault_severity' regresses one fault at a time; the rows hold {kinds}")
+        return faults["severity"].to_numpy(float)
+    raise ParameterError(f"benchmark task must be one of {(*TASKS, *FAULT_TASKS)}, got {task!r}")
 
 
 def class_name(task: str, label: int) -> str:
-    """Readable name of a class label: ``healthy``/``cracked`` or the crack depth."""
+    """Readable name of a class label: ``healthy``/``cracked``, the crack depth or the fault."""
     if task == "detection":
         return "cracked" if label else "healthy"
+    if task == "fault_type":
+        return FAULT_CLASSES[label]
     return f"{label / 1000:g} mm"
 
 
@@ -162,7 +197,7 @@ def build_model(name: str, task: str, seed: int, columns: Sequence[str] | None =
     :data:`gearlib.ml.inputs.CONDITION_COLUMNS`), the first step is :class:`TrainingBaseline`;
     scaling, if any, comes next.
     """
-    classify = task != "regression"
+    classify = task not in REGRESSION_TASKS
     scaled = [("scale", StandardScaler())]
     # healthy is one depth of six: balanced class weights, so the majority class does not win by default
     weight = {"class_weight": "balanced"}
@@ -200,7 +235,7 @@ def build_model(name: str, task: str, seed: int, columns: Sequence[str] | None =
 def param_grid(cfg, name: str, task: str) -> dict[str, list]:
     """Hyperparameter grid of a model (pipeline parameter names) from the config
     (a :class:`gearlib.ml.config.BenchmarkConfig`: its ``grids``)."""
-    kind = "regression" if task == "regression" else "classification"
+    kind = "regression" if task in REGRESSION_TASKS else "classification"
     return {k: list(v) for k, v in (cfg.grids.get(kind, {}).get(name) or {}).items()}
 
 
@@ -216,7 +251,7 @@ def fit_model(pipeline: Pipeline, grid: dict, X: np.ndarray, y: np.ndarray, grou
         return pipeline.set_params(**params).fit(X, y), params
     n_groups = np.unique(groups).size
     search = GridSearchCV(pipeline, grid, scoring=_SEARCH_SCORING[task], refit=True, error_score="raise",
-                          cv=inner_cv(min(cfg.inner_folds, n_groups), cfg.seed, regression=task == "regression"),
+                          cv=inner_cv(min(cfg.inner_folds, n_groups), cfg.seed, regression=task in REGRESSION_TASKS),
                           n_jobs=1)
     search.fit(X, y, groups=groups)
     return search.best_estimator_, search.best_params_

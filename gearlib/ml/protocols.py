@@ -7,8 +7,9 @@ both sides lets a model recognise the *run* rather than the *fault*: its test sc
 measures memory, not generalisation. Protocols, all built on scikit-learn splitters:
 
 ``group_by_run``
-    Stratified group k-fold with the run as the group (``StratifiedGroupKFold``, strata =
-    crack depth): no run is on both sides and every fold sees every crack depth where possible.
+    Stratified group k-fold with the run as the group (``StratifiedGroupKFold``, strata = the
+    row's class, its fault and severity: :func:`fault_class`): no run is on both sides and every
+    fold sees every crack depth (and every fault's severity) where possible.
 ``random_window``
     Stratified k-fold over windows, ignoring runs. Leaks by construction; computed only to show
     how much the leak inflates scores.
@@ -37,6 +38,8 @@ import pandas as pd
 from sklearn.model_selection import LeaveOneGroupOut, StratifiedGroupKFold, StratifiedKFold
 
 from gearlib.core.parameters import ParameterError
+from gearlib.ml.inputs import fault_columns
+from gearlib.physics.faults import FAULT_CLASSES
 
 PROTOCOLS = (
     "group_by_run",
@@ -70,6 +73,20 @@ def depth_class_um(crack_depth_mm) -> np.ndarray:
     return np.rint(np.asarray(crack_depth_mm, dtype=float) * 1000.0).astype(np.int64)
 
 
+def fault_class(meta: pd.DataFrame) -> np.ndarray:
+    """The (fault, severity) class of each row as an integer, in the order of the dataset's
+    ``label``: healthy, the pitch crack's depths ascending, then the other faults in the order of
+    :data:`gearlib.physics.faults.FAULT_CLASSES`, each severity ascending (:func:`gearlib.ml.inputs.fault_columns`
+    of a table without a ``fault`` column: the crack depths' order, as :func:`depth_class_um`'s)."""
+    faults = fault_columns(meta)
+    unknown = sorted(set(faults["fault"]) - set(FAULT_CLASSES))
+    if unknown:
+        raise ParameterError(f"benchmark table: faults {unknown} are not in the allowed {FAULT_CLASSES}")
+    rank = faults["fault"].map(FAULT_CLASSES.index).to_numpy(np.int64)
+    pairs = np.column_stack([rank, depth_class_um(faults["severity"])])
+    return np.unique(pairs, axis=0, return_inverse=True)[1].ravel()
+
+
 def outer_splits(meta: pd.DataFrame, protocol: str, n_splits: int = 5, seed: int = 0) -> list[Split]:
     """Outer train/test splits of ``meta``'s rows under ``protocol``.
 
@@ -77,7 +94,8 @@ def outer_splits(meta: pd.DataFrame, protocol: str, n_splits: int = 5, seed: int
     ----------
     meta : DataFrame
         One row per sample, with columns ``run_id``, ``crack_depth_mm`` [mm], ``speed_rpm`` [rpm]
-        and ``input_torque_Nm`` [N·m] (and ``specimen`` for ``leave_one_specimen_out``).
+        and ``input_torque_Nm`` [N·m] (and ``specimen`` for ``leave_one_specimen_out``), and the
+        fault columns where the table has them (strata: :func:`fault_class`).
     protocol : str
         One of :data:`PROTOCOLS`.
     n_splits : int
@@ -96,7 +114,7 @@ def outer_splits(meta: pd.DataFrame, protocol: str, n_splits: int = 5, seed: int
                if c not in meta.columns]
     if missing:
         raise ParameterError(f"benchmark table lacks columns {missing}")
-    strata = depth_class_um(meta["crack_depth_mm"])
+    strata = fault_class(meta)
     X = np.zeros((len(meta), 1))
     if protocol in HELD_OUT_COLUMN:
         column = HELD_OUT_COLUMN[protocol]
