@@ -6,7 +6,9 @@ models), pivots each variant's tables (:mod:`gearlib.ml.inputs`), runs the detec
 (:mod:`gearlib.ml.detection`) on every variant and the classifiers (:mod:`gearlib.ml.classifiers`)
 on ``benchmark.classifier_variant``, and writes the tables, ``summary.md``
 (:mod:`gearlib.ml.summary`, :mod:`gearlib.ml.findings`) and the saved models
-(:mod:`gearlib.ml.persistence`).
+(:mod:`gearlib.ml.persistence`). All of it runs on the dataset's healthy and pitch-crack rows
+(:func:`gearlib.ml.inputs.pitch_crack_rows`), so its outputs are those of the same dataset without
+its tooth faults.
 """
 
 from __future__ import annotations
@@ -35,7 +37,7 @@ from gearlib.ml.detection import (
     pod_table,
 )
 from gearlib.ml.findings import averaging_markdown, findings_markdown
-from gearlib.ml.inputs import resampled_long_table, spectrum_long_table, wide_table
+from gearlib.ml.inputs import pitch_crack_rows, resampled_long_table, spectrum_long_table, wide_table
 from gearlib.ml.models import SPECTRUM_MODELS
 from gearlib.ml.persistence import models_readme, train_final_models
 from gearlib.ml.summary import summarize, summary_markdown
@@ -127,7 +129,7 @@ def write_benchmark(features_path: str | Path, out_dir: str | Path, benchmark_co
     pairs = [(a, b) for a, b in transfer_pairs(models, families) if a in variants and b in variants]
     windows_sha, detections, inputs, transfer_tables = None, [], {}, {}
     for variant in variants:
-        sub = long[long["variant"] == variant]
+        sub = pitch_crack_rows(long[long["variant"] == variant])
         # the baseline-relative columns of a variant built with baselines (null in one without)
         extra = [n for n in BASELINE_FEATURE_NAMES if n in sub.columns and sub[n].notna().all()]
         features = wide_table(sub, list(feature_names), with_conditions=True)
@@ -150,8 +152,9 @@ def write_benchmark(features_path: str | Path, out_dir: str | Path, benchmark_co
                 raise ParameterError("benchmark: a spectrum or raw-window model is configured but no windows file "
                                      "was given")
             windows_sha = windows_sha or sha256(windows_path)
-            windows = pd.read_parquet(windows_path, filters=[("variant", "==", variant),
-                                                             ("noise_level", "in", clean_first({*spectrum_levels, *raw_levels}))])
+            windows = pitch_crack_rows(pd.read_parquet(
+                windows_path, filters=[("variant", "==", variant),
+                                       ("noise_level", "in", clean_first({*spectrum_levels, *raw_levels}))]))
             if spectrum_levels:
                 spectra = wide_table(spectrum_long_table(windows[windows["noise_level"].isin(spectrum_levels)],
                                                          cfg.spectrum_orders),
@@ -188,9 +191,10 @@ def write_benchmark(features_path: str | Path, out_dir: str | Path, benchmark_co
     if records_path is not None:
         avg_cfg = averaging_config(cfg.detection, cfg.averaging, feature_names)
         z1 = read_metadata(records_path)["config"]["gear_pair"]["teeth_pinion"]
-        averaged = pd.concat([evaluate_averaging(pd.read_parquet(records_path, filters=[("variant", "==", v)]), avg_cfg,
-                                                 cfg, feature_names, v, z1, n_jobs=n_jobs, log=log) for v in variants],
-                             ignore_index=True)
+        averaged = pd.concat([evaluate_averaging(pitch_crack_rows(pd.read_parquet(records_path,
+                                                                                  filters=[("variant", "==", v)])),
+                                                 avg_cfg, cfg, feature_names, v, z1, n_jobs=n_jobs, log=log)
+                              for v in variants], ignore_index=True)
         avg_metrics = averaging_metrics(averaged, avg_cfg.false_alarm_rates)
         alpha = min(avg_cfg.false_alarm_rates)
         avg_curves, avg_pods = a90_by_revolutions(
