@@ -255,6 +255,30 @@ benchmark:
                                    # config/benchmark-full.yaml runs them. No order spectra in the record table
                                    # (spectrum_linear); minirocket sees the residual of each average: opt in by
                                    # listing it under supervised
+  faults:                          # the fault-type benchmark (gearlib.ml.fault_types), run where the dataset has
+                                   # tooth faults besides the pitch crack: on every row, the crack benchmark above
+                                   # on the healthy and pitch-crack rows only
+    models: [dummy, linear, random_forest]   # fault-type classifiers and, as regressors, the severity models.
+                                   # Assumption (no fault data measured yet): the crack benchmark's lean set, dummy
+                                   # for chance and random_forest for boundaries between fault types a linear model
+                                   # cannot draw; the indicator table only (no order spectra of the tooth faults)
+    protocols: [leave_one_specimen_out, leave_one_speed_out, leave_one_load_out]   # a new gearbox and unseen
+                                   # operating conditions (issue 20's protocols), trained and tested at the cleanest
+                                   # noise level; train_clean_test_noisy opts in to the levels' test
+    severity_protocols: [leave_one_specimen_out]   # the severity per fault type on a new gearbox
+    detection_noise_levels: clean  # detection per fault type at the cleanest level only: each level costs as much
+                                   # again (every detector x fault; all: at each level)
+    grids:                         # in place of benchmark.grids: one setting per model, no inner search. Assumption,
+      classification:              # for cost: scikit-learn's default penalty, benchmark.grids' 60 trees; the search
+        linear: {model__C: [1.0]}  # of benchmark.grids made random_forest 7 fits a fold, half the fault benchmark's
+        random_forest: {model__n_estimators: [60], model__min_samples_leaf: [1]}   # time (README)
+      regression:
+        linear: {model__alpha: [1.0]}
+        random_forest: {model__n_estimators: [60], model__min_samples_leaf: [1]}
+    detection:                     # benchmark.detection with these keys replaced; detectors run once on every row
+      one_class: [mahalanobis]     # Assumption, for cost: the crack benchmark's one-class models other than
+      one_class_channel_sets: [all]  # mahalanobis and the dte channel set are left to opt in
+      supervised: [linear]         # trained on every fault against healthy (no spectra or raw windows here)
   save_models:                     # fitted on every run (clean level, all channels), saved with skops
     tasks: [detection, severity, regression]
     models: [linear, random_forest, spectrum_linear]

@@ -175,6 +175,9 @@ def test_a_range_error_carries_its_parts_for_a_caller_in_other_units():
         # a list replaces the default's whole: each experiment states every key
         ("benchmark:\n  experiments:\n    - {name: x, tasks: [detection], models: [linear], protocols: [group_by_run]}\n",
          "benchmark.experiments[0].channel_sets and benchmark.experiments[0].noise_levels are missing"),
+        ("benchmark:\n  faults:\n    protocols: [leave_one_window_out]\n",
+         "benchmark.faults.protocols[0]: 'leave_one_window_out' is not one of ['group_by_run', 'random_window', "
+         "'leave_one_speed_out', 'leave_one_load_out', 'train_clean_test_noisy', 'leave_one_specimen_out']"),
     ],
 )
 def test_load_config_refuses_what_the_schema_refuses_naming_the_key_and_bound(tmp_path, overlay, message):
@@ -248,8 +251,9 @@ def test_the_schemas_hold_no_defaults_and_the_default_config_holds_every_key():
     schema = yaml.safe_load((SCHEMAS / "config.schema.yaml").read_text())
     config = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
     declared = [(path, value) for path, _, value in _walk(schema, config) if path]
-    # benchmark.averaging holds only the benchmark.detection keys it replaces
-    assert [path for path, value in declared if value is KeyError and not path.startswith("benchmark.averaging.")] == []
+    # benchmark.averaging and benchmark.faults.detection hold only the benchmark.detection keys they replace
+    replacing = ("benchmark.averaging.", "benchmark.faults.detection.")
+    assert [path for path, value in declared if value is KeyError and not path.startswith(replacing)] == []
     assert len(declared) > 100
 
 

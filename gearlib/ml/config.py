@@ -3,7 +3,8 @@
 It holds the names the benchmark's tables and documents use (metrics, the primary metric per
 task, the non-deterministic time columns, the detector families, their training protocols,
 folds and feature sets), the experiments of the classifier benchmark (:class:`Experiment`,
-:class:`BenchmarkConfig`) and the detection benchmark's settings (:class:`DetectionConfig`).
+:class:`BenchmarkConfig`), the detection benchmark's settings (:class:`DetectionConfig`) and the
+fault-type benchmark's (:class:`FaultConfig`).
 Task and model names are those of :mod:`gearlib.ml.models`, which builds the models; the
 hyperparameter grids are checked against the pipelines it builds. The settings' defaults are
 ``config/config.yaml``'s ``benchmark`` section, their one place: a partial section is laid over it
@@ -18,7 +19,7 @@ from typing import Any, Sequence
 
 from gearlib.core.parameters import ParameterError, load_config
 from gearlib.ml import pod
-from gearlib.ml.models import MODELS, ONE_CLASS, TASKS, build_model
+from gearlib.ml.models import MODELS, ONE_CLASS, SPECTRUM_MODELS, TASKS, build_model
 from gearlib.ml.protocols import PROTOCOLS
 from gearlib.signals.features import BASELINE_FEATURE_NAMES
 
@@ -101,6 +102,8 @@ class BenchmarkConfig:
     ``detection`` (:func:`gearlib.ml.averaging.averaging_config`)."""
     classifier_variant: str
     """The dataset variant the classifier experiments and saved models use (:func:`classifier_variant_of`)."""
+    faults: dict
+    """The ``faults`` subsection: the fault-type benchmark, validated by :class:`FaultConfig`."""
 
     @classmethod
     def from_dict(cls, section: dict) -> "BenchmarkConfig":
@@ -144,6 +147,7 @@ class BenchmarkConfig:
             detection=dict(section.pop("detection", None) or {}),
             averaging=dict(section.pop("averaging", None) or {}),
             classifier_variant=str(section.pop("classifier_variant", "")),
+            faults=dict(section.pop("faults", None) or {}),
         )
         if section:
             raise ParameterError(f"benchmark: unknown keys {sorted(section)}")
@@ -153,17 +157,7 @@ class BenchmarkConfig:
             raise ParameterError("benchmark outer_folds and inner_folds must be >= 2")
         if cfg.spectrum_orders < 1:
             raise ParameterError(f"benchmark spectrum_orders must be >= 1, got {cfg.spectrum_orders}")
-        for kind in cfg.grids:
-            if kind not in ("classification", "regression"):
-                raise ParameterError(f"benchmark grids: keys must be 'classification' or 'regression', got {kind!r}")
-            _check_names(f"grids.{kind}", tuple(cfg.grids[kind]), MODELS)
-            task = "regression" if kind == "regression" else "detection"
-            for model, grid in cfg.grids[kind].items():
-                known = build_model(model, task, 0).get_params()
-                bad = [k for k in (grid or {}) if k not in known]
-                if bad:
-                    raise ParameterError(f"benchmark grids.{kind}.{model}: unknown parameters {bad}; the "
-                                         f"pipeline has {sorted(k for k in known if '__' in k)}")
+        _check_grids(cfg.grids, "grids")
         _check_names("save_models tasks", tuple(cfg.save_models.get("tasks", ())), TASKS)
         _check_names("save_models models", tuple(cfg.save_models.get("models", ())), MODELS)
         return cfg
@@ -179,6 +173,21 @@ def classifier_variant_of(cfg: BenchmarkConfig, variants: Sequence[str]) -> str:
         raise ParameterError(f"benchmark.classifier_variant = {cfg.classifier_variant!r} must be one of the "
                              f"dataset's variants {variants}")
     return cfg.classifier_variant
+
+
+def _check_grids(grids: dict, where: str) -> None:
+    """Refuse a hyperparameter grid (``benchmark.<where>``) of an unknown kind, model or pipeline parameter."""
+    for kind in grids:
+        if kind not in ("classification", "regression"):
+            raise ParameterError(f"benchmark {where}: keys must be 'classification' or 'regression', got {kind!r}")
+        _check_names(f"{where}.{kind}", tuple(grids[kind]), MODELS)
+        task = "regression" if kind == "regression" else "detection"
+        for model, grid in grids[kind].items():
+            known = build_model(model, task, 0).get_params()
+            bad = [k for k in (grid or {}) if k not in known]
+            if bad:
+                raise ParameterError(f"benchmark {where}.{kind}.{model}: unknown parameters {bad}; the "
+                                     f"pipeline has {sorted(k for k in known if '__' in k)}")
 
 
 def _check_names(what: str, names: Sequence[str], allowed: Sequence[str]) -> None:
@@ -255,3 +264,66 @@ class DetectionConfig:
             raise ParameterError(f"benchmark.detection: pod_link must be one of {pod.LINKS}, pod_scale one "
                                  f"of {pod.SCALES}")
         return cfg
+
+
+# ---------------------------------------------------------------------------------------------
+# The fault-type benchmark
+# ---------------------------------------------------------------------------------------------
+
+FAULT_MODELS = tuple(m for m in MODELS if m not in SPECTRUM_MODELS)
+"""Models of the fault-type benchmark: those of the indicator table (the order spectra of the
+tooth faults' raw windows are not computed)."""
+
+
+@dataclass(frozen=True)
+class FaultConfig:
+    """The ``benchmark.faults`` section of the config (see ``config/config.yaml``): the fault-type
+    benchmark of :mod:`gearlib.ml.fault_types`."""
+
+    models: tuple[str, ...]
+    """Fault-type classifiers and, in their regression form, the severity regressors."""
+    protocols: tuple[str, ...]
+    """Outer protocols of the fault-type classification."""
+    severity_protocols: tuple[str, ...]
+    """Outer protocols of the severity regression per fault type."""
+    detection_noise_levels: str
+    """``"clean"`` (detection per fault type at the cleanest noise level) or ``"all"`` (at each)."""
+    grids: dict
+    """The hyperparameter grids of the fault-type benchmark's models, in place of ``benchmark.grids``."""
+    detection: DetectionConfig
+    """``benchmark.detection`` with the section's ``detection`` keys laid over it."""
+
+    @classmethod
+    def from_dict(cls, section: dict | None, detection: dict | None,
+                  feature_names: Sequence[str]) -> "FaultConfig":
+        """Validate the section; the keys it omits are those of the default configuration's
+        ``benchmark.faults`` (:func:`default_section`), and its ``detection`` keys replace those of
+        ``detection`` (the ``benchmark.detection`` section)."""
+        section = dict(section or {})
+        known = {f for f in cls.__dataclass_fields__}
+        bad = sorted(set(section) - known)
+        if bad:
+            raise ParameterError(f"benchmark.faults: unknown keys {bad}; allowed {sorted(known)}")
+        section = {**default_section()["faults"], **section}
+        names = {k: tuple(section[k]) for k in ("models", "protocols", "severity_protocols")}
+        for key, allowed in (("models", FAULT_MODELS), ("protocols", PROTOCOLS), ("severity_protocols", PROTOCOLS)):
+            if not names[key]:
+                raise ParameterError(f"benchmark.faults.{key}: at least one is needed, of {allowed}")
+            wrong = [n for n in names[key] if n not in allowed]
+            if wrong:
+                raise ParameterError(f"benchmark.faults.{key}: {wrong} not in the allowed {allowed}")
+        levels = section["detection_noise_levels"]
+        if levels not in ("clean", "all"):
+            raise ParameterError(f"benchmark.faults.detection_noise_levels must be 'clean' or 'all', got {levels!r}")
+        grids = dict(section["grids"] or {})
+        _check_grids(grids, "faults.grids")
+        try:
+            det = DetectionConfig.from_dict({**(detection or {}), **(section["detection"] or {})}, feature_names)
+        except ParameterError as err:
+            raise ParameterError(f"benchmark.faults.detection (laid over benchmark.detection): {err}") from None
+        raw = [m for m in det.supervised if m in (*SPECTRUM_MODELS, *WINDOW_MODELS)]
+        if raw:
+            raise ParameterError(f"benchmark.faults.detection.supervised: {raw} need the order spectra or raw windows "
+                                 "of every fault, which the fault-type benchmark does not compute; allowed: "
+                                 f"{[m for m in SUPERVISED if m not in (*SPECTRUM_MODELS, *WINDOW_MODELS)]}")
+        return cls(detection=det, detection_noise_levels=levels, grids=grids, **names)

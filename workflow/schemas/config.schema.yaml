@@ -73,6 +73,9 @@ $defs:
       - bearing_damping_N_s_per_m
   benchmark_model:
     enum: [dummy, linear, knn, svm_rbf, random_forest, hist_gb, spectrum_linear]
+  benchmark_protocol:
+    enum: [group_by_run, random_window, leave_one_speed_out, leave_one_load_out, train_clean_test_noisy,
+           leave_one_specimen_out]
   benchmark_grids:
     type: object
     propertyNames: {$ref: "#/$defs/benchmark_model"}
@@ -416,9 +419,7 @@ properties:
             tasks: {type: array, minItems: 1,
                     items: {enum: [detection, severity, regression]}}
             models: {type: array, minItems: 1, items: {$ref: "#/$defs/benchmark_model"}}
-            protocols: {type: array, minItems: 1,
-                        items: {enum: [group_by_run, random_window, leave_one_speed_out,
-                                       leave_one_load_out, train_clean_test_noisy, leave_one_specimen_out]}}
+            protocols: {type: array, minItems: 1, items: {$ref: "#/$defs/benchmark_protocol"}}
             channel_sets: {type: array, minItems: 1, items: {type: string},
                            description: "all, each, or channel names"}
             noise_levels: {enum: [clean, all],
@@ -435,5 +436,32 @@ properties:
         $ref: "#/$defs/detection"
         description: "detection per revolutions averaged (gearlib.ml.averaging): the detection keys it
                       replaces; the record-level table has no spectra or raw windows"
+      faults:
+        type: object
+        additionalProperties: false
+        description: "the fault-type benchmark (gearlib.ml.fault_types) of a dataset with tooth faults; names
+                      are checked again by gearlib.ml.config.FaultConfig"
+        properties:
+          models: {type: array, minItems: 1, uniqueItems: true,
+                   items: {enum: [dummy, linear, knn, svm_rbf, random_forest, hist_gb]},
+                   description: "fault-type classifiers and severity regressors (on the indicators: no spectra)"}
+          protocols: {type: array, minItems: 1, uniqueItems: true, items: {$ref: "#/$defs/benchmark_protocol"},
+                      description: "outer protocols of the fault-type classification"}
+          severity_protocols: {type: array, minItems: 1, uniqueItems: true,
+                               items: {$ref: "#/$defs/benchmark_protocol"},
+                               description: "outer protocols of the severity regression per fault type"}
+          detection_noise_levels: {enum: [clean, all],
+                                   description: "detection per fault type at the cleanest noise level, or at each"}
+          grids:
+            type: object
+            additionalProperties: false
+            description: "hyperparameter grids of the fault-type benchmark's models, in place of benchmark.grids"
+            properties:
+              classification: {$ref: "#/$defs/benchmark_grids"}
+              regression: {$ref: "#/$defs/benchmark_grids"}
+          detection:
+            $ref: "#/$defs/detection"
+            description: "detection per fault type: the benchmark.detection keys it replaces; no spectra
+                          or raw windows of the tooth faults"
 
 required: [gear_pair, crack, disks, pinion_shaft, gear_shaft, stiffness, simulation]
