@@ -8,7 +8,8 @@ on ``benchmark.classifier_variant``, and writes the tables, ``summary.md``
 (:mod:`gearlib.ml.summary`, :mod:`gearlib.ml.findings`) and the saved models
 (:mod:`gearlib.ml.persistence`). All of it runs on the dataset's healthy and pitch-crack rows
 (:func:`gearlib.ml.inputs.pitch_crack_rows`), so its outputs are those of the same dataset without
-its tooth faults.
+its tooth faults; a dataset with tooth faults adds the fault-type benchmark on every row
+(:mod:`gearlib.ml.fault_types`, :mod:`gearlib.ml.fault_findings`).
 """
 
 from __future__ import annotations
@@ -27,7 +28,7 @@ from gearlib.ml.averaging import (A90_TARGETS_MM, AVERAGING_KEYS, a90_by_revolut
 from gearlib.ml.classifiers import evaluate, plan
 from gearlib.ml.crack_models import (crack_model_band, crack_model_markdown, crack_model_transfer,
                                      cross_model_detections, transfer_pairs, variant_crack_models)
-from gearlib.ml.config import WINDOW_MODELS, BenchmarkConfig, DetectionConfig, classifier_variant_of
+from gearlib.ml.config import WINDOW_MODELS, BenchmarkConfig, DetectionConfig, FaultConfig, classifier_variant_of
 from gearlib.ml.detection import (
     DETECTOR_KEYS,
     best_detectors,
@@ -36,8 +37,10 @@ from gearlib.ml.detection import (
     pod_curves,
     pod_table,
 )
+from gearlib.ml.fault_findings import fault_markdown
+from gearlib.ml.fault_types import UNITS as FAULT_UNITS, detect_faults, fault_benchmark
 from gearlib.ml.findings import averaging_markdown, findings_markdown
-from gearlib.ml.inputs import pitch_crack_rows, resampled_long_table, spectrum_long_table, wide_table
+from gearlib.ml.inputs import other_faults, pitch_crack_rows, resampled_long_table, spectrum_long_table, wide_table
 from gearlib.ml.models import SPECTRUM_MODELS
 from gearlib.ml.persistence import models_readme, train_final_models
 from gearlib.ml.summary import summarize, summary_markdown
@@ -91,7 +94,12 @@ def write_benchmark(features_path: str | Path, out_dir: str | Path, benchmark_co
         ``averaging_pod.parquet`` (the POD of the detectors a90 against N follows) and
         ``averaging_a90.parquet`` (a90 against N); ``crack_models.parquet`` and
         ``crack_model_transfer.parquet`` (:mod:`gearlib.ml.crack_models`, empty for a dataset of one
-        crack model).
+        crack model); those of the fault-type benchmark (:mod:`gearlib.ml.fault_types`, empty with their
+        columns for a dataset of the pitch crack only): ``fault_scores.parquet``, ``fault_confusion.parquet``
+        and ``fault_recall.parquet`` (the fault-type classifiers), ``fault_severity.parquet`` (the
+        severity regression per fault type), ``fault_detection_metrics.parquet``,
+        ``fault_detection_recall.parquet`` and ``fault_pod.parquet`` (detection per fault type); a
+        column whose unit is each row's ``severity_unit`` has the unit ``{severity_unit}``.
     benchmark_config : dict
         The ``benchmark`` section of the config.
     windows_path : str or Path, optional
@@ -114,6 +122,7 @@ def write_benchmark(features_path: str | Path, out_dir: str | Path, benchmark_co
     if feature_names is None:
         feature_names = FEATURE_NAMES
     det_cfg = DetectionConfig.from_dict(cfg.detection, feature_names)
+    fault_cfg = FaultConfig.from_dict(cfg.faults, cfg.detection, feature_names)
 
     def note(msg: str, since: float) -> float:
         if log is not None:
@@ -128,8 +137,10 @@ def write_benchmark(features_path: str | Path, out_dir: str | Path, benchmark_co
     models, families = dataset_crack_models(features_path)
     pairs = [(a, b) for a, b in transfer_pairs(models, families) if a in variants and b in variants]
     windows_sha, detections, inputs, transfer_tables = None, [], {}, {}
+    fault_detections, fault_features = [], None
     for variant in variants:
-        sub = pitch_crack_rows(long[long["variant"] == variant])
+        every = long[long["variant"] == variant]
+        sub = pitch_crack_rows(every)
         # the baseline-relative columns of a variant built with baselines (null in one without)
         extra = [n for n in BASELINE_FEATURE_NAMES if n in sub.columns and sub[n].notna().all()]
         features = wide_table(sub, list(feature_names), with_conditions=True)
@@ -171,6 +182,14 @@ def write_benchmark(features_path: str | Path, out_dir: str | Path, benchmark_co
             inputs = {"features": features, "spectra": spectra}
         if any(variant in pair for pair in pairs):
             transfer_tables[variant] = {"features": det_features, "spectra": spectra}
+        if other_faults(every):  # the fault-type benchmark, on every row
+            every_extra = [n for n in BASELINE_FEATURE_NAMES if n in every.columns and every[n].notna().all()]
+            every_det = wide_table(every, [*feature_names, *every_extra], with_conditions=True)
+            fault_detections.append(detect_faults(cfg, fault_cfg, every_det, variant, n_jobs=n_jobs, log=log))
+            t = note(f"{variant}: detection per fault type, {len(every_det.meta)} rows", t)
+            if classifiers:
+                fault_features = (wide_table(every, list(feature_names), with_conditions=True) if every_extra
+                                  else every_det)
     detections = pd.concat(detections, ignore_index=True)
     cross = cross_model_detections(det_cfg, cfg, transfer_tables, pairs, n_jobs=n_jobs, log=log)
     if pairs:
@@ -208,6 +227,9 @@ def write_benchmark(features_path: str | Path, out_dir: str | Path, benchmark_co
     confusion.insert(0, "variant", classifier_variant)
     t = note(f"evaluate ({classifier_variant}): {len(scores)} score rows", t)
     summary = summarize(scores)
+    faults = fault_benchmark(cfg, fault_cfg, fault_detections, fault_features, classifier_variant, n_jobs, log)
+    t = note(f"fault types: {len(faults['fault_detection_metrics'])} detector x fault rows, "
+             f"{len(faults['fault_scores'])} classifier score rows", t)
     out_dir = Path(out_dir)
     provenance = {"dataset_sha256": dataset_sha, "windows_sha256": windows_sha, "benchmark_config": benchmark_config}
     depth_units = {"crack_depth_mm": "mm", "speed_rpm": "rpm", "input_torque_Nm": "N m"}
@@ -246,10 +268,12 @@ def write_benchmark(features_path: str | Path, out_dir: str | Path, benchmark_co
                                                   "bracket_low_mm": "mm", "bracket_high_mm": "mm",
                                                   "a90_upper_mm": "mm", **n_units}),
         })
+    for name, frame in faults.items():
+        paths[name] = write_parquet(frame, out_dir / f"{name}.parquet", provenance, units=FAULT_UNITS.get(name))
     with atomic_path(out_dir / "summary.md") as tmp:
         tmp.write_text(summary_markdown(summary, dataset_sha, findings_markdown(det_metrics, pods, det_cfg),
                                         classifier_variant, averaging_section if averaged is not None else "",
-                                        crack_section))
+                                        crack_section, fault_markdown(faults, fault_cfg)))
     paths["summary_md"] = out_dir / "summary.md"
     saved = train_final_models(cfg, features, spectra, out_dir / "models", dataset_sha, windows_sha, n_jobs=n_jobs)
     (out_dir / "models" / "README.md").write_text(models_readme())
