@@ -8,8 +8,11 @@ import html
 import pandas as pd
 import pytest
 
+from gearlib.core.io import write_parquet
 from gearlib.ml import findings
-from gearlib.report.benchmark_page import BENCHMARK_FIGURES, BENCHMARK_TABLES, benchmark_report, write_benchmark_report
+from gearlib.ml import fault_types
+from gearlib.report.benchmark_page import (BENCHMARK_FIGURES, BENCHMARK_TABLES, FAULT_FIGURES, FAULT_INPUTS, FAULT_TABLES,
+                                           benchmark_report, write_benchmark_report)
 from gearlib.report.html import plain_text
 from report_helpers import check_page, synthetic_confusion, synthetic_detection, synthetic_scores, write_tiny_inputs
 
@@ -98,3 +101,28 @@ def test_benchmark_page_shows_the_crack_model_band_when_there_is_one():
     none = benchmark_report(synthetic_scores(), pd.DataFrame({"task": ["x"], "mean": [0.5]}), synthetic_confusion(),
                             {**synthetic_detection(), "crack_models": band.iloc[:0]})
     assert "crack_models" not in none.tables
+
+
+def test_benchmark_page_shows_the_fault_types_last_and_says_when_there_are_none(tmp_path):
+    from test_fault_types import small_fault_benchmark
+
+    tables = small_fault_benchmark()[1]
+    faults = {name: tables[name] for name in FAULT_INPUTS}
+    rep = benchmark_report(synthetic_scores(), pd.DataFrame({"task": ["x"]}), synthetic_confusion(), synthetic_detection(),
+                           faults=faults)
+    page = rep.render()
+    check_page(page, BENCHMARK_FIGURES + FAULT_FIGURES, BENCHMARK_TABLES + FAULT_TABLES)
+    assert page.index("<h2>Fault types</h2>") > page.index('id="table-leakage"')
+    verdicts = rep.tables["fault_detection"].set_index(["fault"])
+    assert verdicts.loc["missing_tooth", "a90"] == "one severity: no POD fit"
+    assert set(rep.tables["fault_classifiers"]["protocol"]) == {"leave_one_specimen_out", "leave_one_load_out"}
+    # without tooth faults (the tables the benchmark writes then): the same figure (the workflow declares
+    # it), saying so, and no fault tables
+    p = write_tiny_inputs(tmp_path)
+    empty = {name: write_parquet(fault_types.table(name), tmp_path / f"{name}.parquet") for name in FAULT_INPUTS}
+    out = write_benchmark_report(tmp_path / "benchmark.html", p["scores"], p["summary"], p["confusion"], p["detection"],
+                                 figure_dir=tmp_path / "figures", fault_paths=empty)
+    page = out.read_text(encoding="utf-8")
+    check_page(page, BENCHMARK_FIGURES + FAULT_FIGURES, BENCHMARK_TABLES)
+    assert not any(f'id="table-{name}"' in page for name in FAULT_TABLES)
+    assert "no tooth faults besides the pitch crack" in page and (tmp_path / "figures" / "fault_confusion.png").is_file()

@@ -4,8 +4,9 @@ benchmark, their tables and prose.
 The page leads with what people would rather look at: the probability-of-detection figure, then
 the a90 table; then how the detectors are built and scored, the best of them in detail (ROC
 curves, detection rate per depth), a90 against the revolutions averaged, and the classifiers (scores, noise robustness, confusion
-matrices, leakage). :func:`benchmark_report` builds the page from the benchmark's tables;
-:func:`write_benchmark_report` from its Parquet files.
+matrices, leakage); last, for a dataset with tooth faults, the fault-type benchmark (:func:`fault_section`).
+:func:`benchmark_report` builds the page from the benchmark's tables; :func:`write_benchmark_report` from
+its Parquet files.
 """
 
 from __future__ import annotations
@@ -19,8 +20,10 @@ import pandas as pd
 from gearlib.core.noise_levels import cleanest
 from gearlib.ml import averaging, detection, findings
 from gearlib.ml.config import PRIMARY_METRIC, TIME_COLUMNS
-from gearlib.report.figures.benchmark import (a90_revolutions_figure, confusion_figure, leakage_figure, noise_figure,
-                                              pod_figure, roc_figure, scores_figure)
+from gearlib.ml.fault_findings import (LOSO, best_model, classifier_table, confusion_counts, detection_verdicts,
+                                       noise_table, severity_table)
+from gearlib.report.figures.benchmark import (a90_revolutions_figure, confusion_figure, leakage_figure, message_figure,
+                                              noise_figure, pod_figure, roc_figure, scores_figure)
 from gearlib.report.html import HtmlReport, plain_text
 
 #: Figure names of the page, in page order (also the PNG file names, ``<name>.png``).
@@ -29,6 +32,13 @@ BENCHMARK_FIGURES = ("pod", "roc", "a90_vs_revolutions", "scores", "noise_robust
 #: Table names of the page (``id`` of each ``<table>``).
 BENCHMARK_TABLES = ("detection_headline", "detection_best", "detection_rate_vs_depth", "detectors", "revolutions_needed",
                     "a90_vs_revolutions", "summary_primary", "summary", "leakage")
+#: Figures of the fault-type section (drawn whenever the page is given the fault tables, a dataset of
+#: the pitch crack only saying so), and its tables (of a dataset with tooth faults).
+FAULT_FIGURES = ("fault_confusion",)
+FAULT_TABLES = ("fault_detection", "fault_classifiers", "fault_severity", "fault_detection_metrics")
+#: The fault-type benchmark's tables the page reads (``<name>.parquet``, :mod:`gearlib.ml.fault_types`).
+FAULT_INPUTS = ("fault_scores", "fault_confusion", "fault_recall", "fault_severity", "fault_detection_metrics",
+                "fault_pod")
 
 
 def _clean_rows(scores: pd.DataFrame, channel_set: str | None = "all") -> pd.DataFrame:
@@ -194,6 +204,58 @@ def crack_model_section(rep: HtmlReport, band: pd.DataFrame, transfer: pd.DataFr
                   "training and test crack model (crack_model_transfer.parquet)", collapsed=True)
 
 
+def fault_section(rep: HtmlReport, faults: Mapping[str, pd.DataFrame]) -> None:
+    """The fault-type benchmark's part of the page (the tables of :data:`FAULT_INPUTS`,
+    `gearlib.ml.fault_types`): detection per fault type, the fault-type classifiers with their confusion
+    matrices, the severity regression. For a dataset of the pitch crack only it says so (and the
+    figure does: the workflow's report rule declares it either way)."""
+    metrics, scores = faults["fault_detection_metrics"], faults["fault_scores"]
+    rep.heading("Fault types")
+    if not len(metrics) and not len(scores):
+        rep.paragraph("This dataset has no tooth faults besides the pitch crack: no fault-type benchmark.")
+        rep.figure("fault_confusion", message_figure("No tooth faults besides the pitch crack in this dataset:\n"
+                                                     "no fault-type classifier."),
+                   "The fault-type classifier's confusion matrices: none for this dataset.")
+        return
+    rep.paragraph("The benchmark above runs on the healthy and pitch-crack runs only. Here every run takes part: "
+                  "the detectors run once on every run of a variant (thresholds from healthy training runs only, the "
+                  "supervised detectors trained on every fault against healthy) and are scored per fault type "
+                  "against the healthy test windows; classifiers name the fault type, regressors its severity in "
+                  "its own unit.")
+    if len(metrics):
+        alpha = float(metrics["fa_target"].min())
+        rep.table("fault_detection", detection_verdicts(metrics, faults["fault_pod"], alpha),
+                  f"Per fault type at a target false-alarm rate of {alpha:.0%}: the best detector (chosen on the folds "
+                  "it is scored on) and the reference, the detection rate with its Wilson 95 % interval (the run as "
+                  "the unit), the false-alarm rate's upper bound, whether the fault is detected above chance (the "
+                  "detection rate's interval above the false-alarm rate's) and a90 in the fault's unit.")
+    matrices, model, chosen_under = {}, None, None
+    if len(scores):
+        rep.table("fault_classifiers", classifier_table(scores, faults["fault_recall"]),
+                  "Fault-type classifiers at the cleanest noise level: balanced accuracy (mean ± std over folds) "
+                  "and the recall of each fault class (windows of the folds pooled), per protocol and model.")
+        protocols = list(pd.unique(scores["protocol"]))
+        chosen_under = LOSO if LOSO in protocols else protocols[0]
+        model = best_model(scores, chosen_under)
+        matrices = {f"{p}: {model}": confusion_counts(faults["fault_confusion"], model, p) for p in protocols}
+    rep.figure("fault_confusion", confusion_figure(matrices) if matrices else
+               message_figure("No fault-type classifier: the classifier variant has no tooth faults."),
+               f"Confusion matrices of the fault-type classifier {model} (the best under {chosen_under}, chosen on "
+               "its test folds) under each protocol, all channels, cleanest noise level, counts summed over folds, "
+               "each row normalised to its true class." if matrices else "No fault-type classifier.")
+    noise = noise_table(scores) if len(scores) else pd.DataFrame()
+    if len(noise):
+        rep.table("fault_noise", noise, "Balanced accuracy of the fault-type classifiers trained at the cleanest "
+                  "noise level and tested at each (train_clean_test_noisy).")
+    if len(faults["fault_severity"]):
+        rep.table("fault_severity", severity_table(faults["fault_severity"]),
+                  "Severity regression per fault type (its runs and the healthy ones), cleanest noise level: MAE in "
+                  "the fault's unit and R², mean ± std over folds.")
+    if len(metrics):
+        rep.table("fault_detection_metrics", metrics, "Every detector per fault type, noise level and target "
+                  "false-alarm rate (fault_detection_metrics.parquet)", collapsed=True)
+
+
 def benchmark_report(
     scores: pd.DataFrame,
     summary: pd.DataFrame,
@@ -202,6 +264,7 @@ def benchmark_report(
     main_protocol: str = "group_by_run",
     leaky_protocol: str = "random_window",
     noisy_protocol: str = "train_clean_test_noisy",
+    faults: Mapping[str, pd.DataFrame] | None = None,
 ) -> HtmlReport:
     """The detection and classifier benchmark.
 
@@ -222,6 +285,8 @@ def benchmark_report(
         The random-window split it is compared with.
     noisy_protocol : str
         Trained at the cleanest level, tested at every level.
+    faults : mapping of str to DataFrame, optional
+        The tables of :data:`FAULT_INPUTS` (:func:`fault_section`).
     """
     metrics = {t: PRIMARY_METRIC[t] for t in PRIMARY_METRIC if t in set(scores["task"])}
     clean = _clean_rows(scores)
@@ -285,19 +350,23 @@ def benchmark_report(
                f"{main_protocol} (runs kept together); mean and standard deviation over folds.")
     rep.table("leakage", leakage_table(clean, metrics, leaky_protocol, main_protocol),
               "Mean score per task and model under each split, and the difference.")
+    if faults is not None:
+        fault_section(rep, faults)
     return rep
 
 
 def write_benchmark_report(html_path: str | Path, scores_path: str | Path, summary_path: str | Path,
                            confusion_path: str | Path, detection_paths: Mapping[str, str | Path],
-                           figure_dir: str | Path | None = None) -> Path:
+                           figure_dir: str | Path | None = None,
+                           fault_paths: Mapping[str, str | Path] | None = None) -> Path:
     """Build ``reports/benchmark.html`` from the benchmark's Parquet outputs.
 
     ``detection_paths`` maps ``detections``, ``metrics``, ``pods``, ``curves`` and optionally
-    ``averaging_a90``, ``crack_models`` and ``crack_model_transfer`` to the detection tables (see
-    :func:`benchmark_report`).
+    ``averaging_a90``, ``crack_models`` and ``crack_model_transfer`` to the detection tables,
+    ``fault_paths`` each name of :data:`FAULT_INPUTS` to its table (see :func:`benchmark_report`).
     """
     rep = benchmark_report(pd.read_parquet(scores_path), pd.read_parquet(summary_path),
                            pd.read_parquet(confusion_path),
-                           {k: pd.read_parquet(v) for k, v in detection_paths.items()})
+                           {k: pd.read_parquet(v) for k, v in detection_paths.items()},
+                           faults={k: pd.read_parquet(v) for k, v in fault_paths.items()} if fault_paths else None)
     return rep.write(html_path, figure_dir)

@@ -1,7 +1,8 @@
 # The fault-classifier benchmark on the published dataset (gearlib.ml.stage): nested cross-validated
 # scores under each protocol, confusion matrices, the summary and the saved models; detectors
 # at a fixed false-alarm rate and their probability of detection (gearlib.ml.detection, gearlib.ml.pod),
-# per window and per revolutions averaged (gearlib.ml.averaging).
+# per window and per revolutions averaged (gearlib.ml.averaging); for a dataset with tooth faults the
+# fault-type benchmark (gearlib.ml.fault_types; its tables empty, with their columns, without them).
 
 
 rule benchmark:
@@ -25,6 +26,13 @@ rule benchmark:
         averaging_a90="data/benchmark/averaging_a90.parquet",
         crack_models="data/benchmark/crack_models.parquet",
         crack_model_transfer="data/benchmark/crack_model_transfer.parquet",
+        fault_scores="data/benchmark/fault_scores.parquet",
+        fault_confusion="data/benchmark/fault_confusion.parquet",
+        fault_recall="data/benchmark/fault_recall.parquet",
+        fault_severity="data/benchmark/fault_severity.parquet",
+        fault_detection_metrics="data/benchmark/fault_detection_metrics.parquet",
+        fault_detection_recall="data/benchmark/fault_detection_recall.parquet",
+        fault_pod="data/benchmark/fault_pod.parquet",
     params:
         benchmark=config["benchmark"],
     threads: 2

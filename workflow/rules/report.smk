@@ -1,7 +1,7 @@
 # Self-contained HTML reports under reports/, and their figures as PNG for Snakemake's own
 # report (snakemake --report reports/workflow-report.html), each with a caption from
 # workflow/report/<page>_<figure>.rst (report_figures in common.smk).
-from gearlib.report.benchmark_page import BENCHMARK_FIGURES
+from gearlib.report.benchmark_page import BENCHMARK_FIGURES, FAULT_FIGURES, FAULT_INPUTS
 from gearlib.report.dataset_page import DATASET_FIGURES
 from gearlib.report.paper_page import PAPER_FIGURES
 
@@ -59,9 +59,10 @@ rule report_benchmark:
         averaging_a90="data/benchmark/averaging_a90.parquet",
         crack_models="data/benchmark/crack_models.parquet",
         crack_model_transfer="data/benchmark/crack_model_transfer.parquet",
+        **{name: f"data/benchmark/{name}.parquet" for name in FAULT_INPUTS},
     output:
         html="reports/benchmark.html",
-        figures=report_figures("benchmark", BENCHMARK_FIGURES, "Benchmark"),
+        figures=report_figures("benchmark", BENCHMARK_FIGURES + FAULT_FIGURES, "Benchmark"),
     log:
         "data/logs/report/benchmark.log",
     benchmark:

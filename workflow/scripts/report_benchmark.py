@@ -5,7 +5,7 @@ from pathlib import Path
 
 sys.stderr = open(snakemake.log[0], "w", buffering=1)
 
-from gearlib.report.benchmark_page import write_benchmark_report
+from gearlib.report.benchmark_page import FAULT_INPUTS, write_benchmark_report
 
 path = write_benchmark_report(
     snakemake.output.html,
@@ -17,5 +17,6 @@ path = write_benchmark_report(
      "averaging_a90": snakemake.input.averaging_a90, "crack_models": snakemake.input.crack_models,
      "crack_model_transfer": snakemake.input.crack_model_transfer},
     figure_dir=Path(snakemake.output.figures[0]).parent,
+    fault_paths={name: snakemake.input[name] for name in FAULT_INPUTS},
 )
 print(f"wrote {path}", file=sys.stderr)

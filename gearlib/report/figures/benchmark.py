@@ -1,5 +1,6 @@
 """Figures of the benchmark page: probability of detection and ROC curves of the detectors, and the
-classifiers' scores, noise robustness, confusion matrices and leakage."""
+classifiers' scores, noise robustness, confusion matrices and leakage, and a figure that says why there is
+nothing to draw."""
 
 from __future__ import annotations
 
@@ -166,6 +167,15 @@ def confusion_figure(matrices: Mapping[str, pd.DataFrame]) -> Figure:
         a.set_title(title, fontsize=9)
     fig.colorbar(im, ax=ax.ravel().tolist(), shrink=0.8, label="fraction of the true class [-]")
     fig.suptitle("Confusion matrices (summed over folds)")
+    return fig
+
+
+def message_figure(text: str) -> Figure:
+    """A figure of one sentence, where a page's figure has nothing to show (the workflow declares the
+    figure either way)."""
+    fig, ax = figure_grid(1, 1, 6.0, 1.6)
+    ax[0, 0].set_axis_off()
+    ax[0, 0].text(0.5, 0.5, text, ha="center", va="center", fontsize=10, wrap=True)
     return fig
 
 
