@@ -266,12 +266,12 @@ benchmark:
                                    # operating conditions (issue 20's protocols), trained and tested at the cleanest
                                    # noise level; train_clean_test_noisy opts in to the levels' test
     severity_protocols: [leave_one_specimen_out]   # the severity per fault type on a new gearbox
-    detection_noise_levels: clean  # detection per fault type at the cleanest level only: each level costs as much
-                                   # again (every detector x fault; all: at each level)
+    detection_noise_levels: clean  # detection per fault type at the cleanest level only, for cost: each level costs
+                                   # as much again (every detector x fault); all: at each level
     grids:                         # in place of benchmark.grids: one setting per model, no inner search. Assumption,
-      classification:              # for cost: scikit-learn's default penalty, benchmark.grids' 60 trees; the search
-        linear: {model__C: [1.0]}  # of benchmark.grids made random_forest 7 fits a fold, half the fault benchmark's
-        random_forest: {model__n_estimators: [60], model__min_samples_leaf: [1]}   # time (README)
+      classification:              # for cost: scikit-learn's default penalty and benchmark.grids' 60 trees; with the
+        linear: {model__C: [1.0]}  # search of benchmark.grids the classifiers and regressors took 22 s, not 4 s (README)
+        random_forest: {model__n_estimators: [60], model__min_samples_leaf: [1]}
       regression:
         linear: {model__alpha: [1.0]}
         random_forest: {model__n_estimators: [60], model__min_samples_leaf: [1]}

@@ -102,7 +102,8 @@ def test_the_crack_benchmark_of_a_dataset_with_tooth_faults_is_that_of_the_datas
     pitch = pd.read_parquet(without["detections"].parent.parent / "features.parquet")
     X = inputs.wide_table(pitch, FEATURES, with_conditions=True).block("SNR 30 dB", "all")[1].to_numpy(float)
     for model in ("detection__linear", "severity__linear"):
-        (m_a, info_a), (m_b, info_b) = (persistence.load_model(p["models"] / f"{model}.skops") for p in (faults, without))
+        (m_a, info_a), (m_b, info_b) = (persistence.load_model(p["models"] / f"{model}.skops")
+                                        for p in (faults, without))
         assert {**info_a, "dataset_sha256": ""} == {**info_b, "dataset_sha256": ""}
         np.testing.assert_array_equal(m_a.predict(X), m_b.predict(X))
 
@@ -174,7 +175,8 @@ def test_the_folds_keep_every_fault_apart_and_the_pitch_crack_folds_unchanged():
     pitch = long[long["fault"].isin(["healthy", "pitch_crack"])]
     for table in (pitch, pitch.drop(columns=["fault", "severity", "severity_unit"])):
         meta = inputs.wide_table(table, FEATURES).block("SNR 30 dB", "all")[0]
-        reference = [s.test.tolist() for s in outer_splits(meta.drop(columns=["fault", "severity"]), "group_by_run", 3, 0)]
+        by_depth = meta.drop(columns=["fault", "severity"])   # strata from the crack depth, as before the faults
+        reference = [s.test.tolist() for s in outer_splits(by_depth, "group_by_run", 3, 0)]
         assert [s.test.tolist() for s in outer_splits(meta, "group_by_run", 3, 0)] == reference
 
 

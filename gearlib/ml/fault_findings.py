@@ -58,7 +58,8 @@ def detection_verdicts(metrics: pd.DataFrame, pods: pd.DataFrame, alpha: float) 
     chosen = pods[np.isclose(pods["fa_target"], alpha) & (pods["folds"] == folds)]
     rows = chosen.merge(metrics, on=keys)
     cells = rows.assign(
-        detector=rows["detector"] + " of " + rows["channel_set"] + " (" + rows["baseline"] + ", " + rows["family"] + ")",
+        detector=(rows["detector"] + " of " + rows["channel_set"] + " (" + rows["baseline"] + ", " + rows["family"]
+                  + ")"),
         rate=[_rate(r.detection_rate, r.detection_rate_low, r.detection_rate_high) for r in rows.itertuples()],
         far=[f"{r.false_alarm_rate:.3f} (≤ {r.false_alarm_rate_high:.3f})" for r in rows.itertuples()],
         verdict=np.where(rows["above_chance"], "yes", "no"), a90_text=[pod_text(r) for _, r in rows.iterrows()])
@@ -84,7 +85,8 @@ def verdict_sentences(verdicts: pd.DataFrame) -> list[str]:
     lines = []
     for fault in sorted(pd.unique(verdicts["fault"]), key=FAULT_CLASSES.index):
         v = verdicts[verdicts["fault"] == fault]
-        n, best, ref = len(v), int((v["above chance"] == "yes").sum()), int((v["reference: above chance"] == "yes").sum())
+        n = len(v)
+        best, ref = int((v["above chance"] == "yes").sum()), int((v["reference: above chance"] == "yes").sum())
         line = f"`{fault}`: above chance in {best} of {n} cells for the best detector, {ref} of {n} for the reference"
         if best == 0:
             line += ("; never: the detection rate's interval reaches down to the false-alarm rate's in every cell, so "
@@ -186,7 +188,8 @@ def fault_markdown(tables: Mapping[str, pd.DataFrame], cfg: FaultConfig, level: 
             "variant": scores["variant"].iloc[0], "level": cleanest(scores["noise_level"]),
             "classes": ", ".join(f"`{c}`" for c in classes), "chance": f"{1 / len(classes):.3f}",
             "table": _cells(classifier_table(scores, tables["fault_recall"])), "model": model,
-            "confusion": _cells(confusion_counts(tables["fault_confusion"], model, LOSO), index=True) if model else None,
+            "confusion": (_cells(confusion_counts(tables["fault_confusion"], model, LOSO), index=True) if model
+                          else None),
             "noise": _cells(noise) if len(noise) else None}
     if len(tables["fault_severity"]):
         context["severity"] = _cells(severity_table(tables["fault_severity"]))

@@ -38,7 +38,6 @@ from typing import Mapping, Sequence, TextIO
 
 import numpy as np
 import pandas as pd
-from joblib import Parallel, delayed
 from scipy import stats
 
 from gearlib.ml.classifiers import evaluate
@@ -217,12 +216,11 @@ def _fault_rows(detections: pd.DataFrame, units: Mapping[str, tuple[str, list[fl
         yield fault, detections[(faults == fault) | (faults == HEALTHY)]
 
 
-def per_fault_metrics(detections: pd.DataFrame, alphas: Sequence[float],
-                      n_jobs: int = 1) -> tuple[pd.DataFrame, pd.DataFrame]:
+def per_fault_metrics(detections: pd.DataFrame, alphas: Sequence[float]) -> tuple[pd.DataFrame, pd.DataFrame]:
     """Per detector, noise level, fault and target false-alarm rate: the metrics of
     :func:`gearlib.ml.detection.detection_metrics` on the fault's test windows and the healthy ones,
     with the test runs and windows counted and the Wilson intervals (the run as the unit) of the
-    false-alarm and detection rates; the faults in parallel (``n_jobs``; the results do not depend on it).
+    false-alarm and detection rates.
 
     Returns
     -------
@@ -232,8 +230,8 @@ def per_fault_metrics(detections: pd.DataFrame, alphas: Sequence[float],
         ``fault_detection_recall``: the detection rate of each severity.
     """
     units = severities(detections)
-    parts = Parallel(n_jobs=n_jobs)(delayed(_fault_metrics)(rows, fault, *units[fault], alphas)
-                                    for fault, rows in _fault_rows(detections, units))
+    # serial: in worker processes the faults' rows took as long to send as to score
+    parts = [_fault_metrics(rows, fault, *units[fault], alphas) for fault, rows in _fault_rows(detections, units)]
     metrics, recall = [m for m, _ in parts], [r for _, r in parts]
     return (table("fault_detection_metrics", pd.concat(metrics, ignore_index=True) if metrics else None),
             table("fault_detection_recall", pd.concat(recall, ignore_index=True) if recall else None))
@@ -331,8 +329,7 @@ def fault_benchmark(cfg: BenchmarkConfig, fcfg: FaultConfig, detections: Sequenc
     if len(detections):
         det = fcfg.detection
         every = pd.concat(detections, ignore_index=True)
-        out["fault_detection_metrics"], out["fault_detection_recall"] = per_fault_metrics(every, det.false_alarm_rates,
-                                                                                          n_jobs)
+        out["fault_detection_metrics"], out["fault_detection_recall"] = per_fault_metrics(every, det.false_alarm_rates)
         out["fault_pod"] = per_fault_pod(every, out["fault_detection_metrics"], det.false_alarm_rates, det.reference,
                                          det.pod_link, det.pod_scale)
     return out

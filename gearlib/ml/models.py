@@ -176,7 +176,8 @@ def task_target(meta: pd.DataFrame, task: str) -> np.ndarray:
     if task == "fault_severity":
         kinds = sorted(set(fault) - {HEALTHY})
         if len(kinds) > 1:
-            raise ParameterError(f"benchmark task 'fault_severity' regresses one fault at a time; the rows hold {kinds}")
+            raise ParameterError(f"benchmark task 'fault_severity' regresses one fault at a time; the rows hold "
+                                 f"{kinds}")
         return faults["severity"].to_numpy(float)
     raise ParameterError(f"benchmark task must be one of {(*TASKS, *FAULT_TASKS)}, got {task!r}")
 
