@@ -11,8 +11,8 @@ import pytest
 from gearlib.core.io import write_parquet
 from gearlib.ml import findings
 from gearlib.ml import fault_types
-from gearlib.report.benchmark_page import (BENCHMARK_FIGURES, BENCHMARK_TABLES, FAULT_FIGURES, FAULT_INPUTS, FAULT_TABLES,
-                                           benchmark_report, write_benchmark_report)
+from gearlib.report.benchmark_page import (BENCHMARK_FIGURES, BENCHMARK_TABLES, FAULT_FIGURES, FAULT_INPUTS,
+                                           FAULT_TABLES, benchmark_report, write_benchmark_report)
 from gearlib.report.html import plain_text
 from report_helpers import check_page, synthetic_confusion, synthetic_detection, synthetic_scores, write_tiny_inputs
 
@@ -108,10 +108,10 @@ def test_benchmark_page_shows_the_fault_types_last_and_says_when_there_are_none(
 
     tables = small_fault_benchmark()[1]
     faults = {name: tables[name] for name in FAULT_INPUTS}
-    rep = benchmark_report(synthetic_scores(), pd.DataFrame({"task": ["x"]}), synthetic_confusion(), synthetic_detection(),
-                           faults=faults)
+    rep = benchmark_report(synthetic_scores(), pd.DataFrame({"task": ["x"]}), synthetic_confusion(),
+                           synthetic_detection(), faults=faults)
     page = rep.render()
-    check_page(page, BENCHMARK_FIGURES + FAULT_FIGURES, BENCHMARK_TABLES + FAULT_TABLES)
+    check_page(page, BENCHMARK_FIGURES + FAULT_FIGURES, BENCHMARK_TABLES + FAULT_TABLES + ("fault_severity",))
     assert page.index("<h2>Fault types</h2>") > page.index('id="table-leakage"')
     verdicts = rep.tables["fault_detection"].set_index(["fault"])
     assert verdicts.loc["missing_tooth", "a90"] == "one severity: no POD fit"
@@ -124,5 +124,6 @@ def test_benchmark_page_shows_the_fault_types_last_and_says_when_there_are_none(
                                  figure_dir=tmp_path / "figures", fault_paths=empty)
     page = out.read_text(encoding="utf-8")
     check_page(page, BENCHMARK_FIGURES + FAULT_FIGURES, BENCHMARK_TABLES)
-    assert not any(f'id="table-{name}"' in page for name in FAULT_TABLES)
-    assert "no tooth faults besides the pitch crack" in page and (tmp_path / "figures" / "fault_confusion.png").is_file()
+    assert not any(f'id="table-{name}"' in page for name in (*FAULT_TABLES, "fault_severity"))
+    assert "no tooth faults besides the pitch crack" in page
+    assert (tmp_path / "figures" / "fault_confusion.png").is_file()

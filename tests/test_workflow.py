@@ -134,6 +134,23 @@ def test_dataset_is_complete_and_finite(run, test_config):
     assert units["speed_rpm"] == "rpm" and all(units[n] for n in FEATURE_NAMES)
 
 
+def test_the_benchmark_of_the_tiny_run_scores_every_fault_type(run, test_config):
+    """The fault-type benchmark on the pipeline's own tables: every configured fault scored in every
+    variant, the classifier's confusion over every class; one severity of each tooth fault, so no POD
+    fit and no severity regression but the pitch crack's."""
+    from gearlib.physics.faults import fault_cases
+
+    kinds = {c.fault for c in fault_cases(test_config)}
+    metrics = pd.read_parquet(run / "data/benchmark/fault_detection_metrics.parquet")
+    assert set(metrics["fault"]) == {"pitch_crack", *kinds} and set(metrics["variant"]) == set(test_config["variants"])
+    pods = pd.read_parquet(run / "data/benchmark/fault_pod.parquet")
+    assert (pods.loc[pods["fault"].isin(kinds), "status"] == "one_severity").all()
+    confusion = pd.read_parquet(run / "data/benchmark/fault_confusion.parquet")
+    assert set(confusion["true_class"]) == {"healthy", "pitch_crack", *kinds}
+    assert set(pd.read_parquet(run / "data/benchmark/fault_severity.parquet")["fault"]) == {"pitch_crack"}
+    assert "## Fault types" in (run / "data/benchmark/summary.md").read_text()
+
+
 def test_records_hold_every_average_of_every_run_and_the_benchmark_reads_them(run, test_config):
     from gearlib.signals.records import average_ladder
 
@@ -377,6 +394,8 @@ def test_reports_of_the_tiny_run_hold_every_figure_and_table(run, page, kind):
     report = {"paper": paper_page, "dataset": dataset_page, "benchmark": benchmark_page}[page]
     html_page = (run / f"reports/{page}.html").read_text()
     figures, tables = getattr(report, f"{kind}_FIGURES"), getattr(report, f"{kind}_TABLES")
+    if page == "benchmark":  # the tiny run has tooth faults: the fault-type section too
+        figures, tables = figures + report.FAULT_FIGURES, tables + report.FAULT_TABLES
     for name in figures:
         assert f'id="fig-{name}"' in html_page, name
         assert (run / f"reports/figures/{page}/{name}.png").stat().st_size > 0, name

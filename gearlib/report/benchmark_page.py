@@ -33,9 +33,10 @@ BENCHMARK_FIGURES = ("pod", "roc", "a90_vs_revolutions", "scores", "noise_robust
 BENCHMARK_TABLES = ("detection_headline", "detection_best", "detection_rate_vs_depth", "detectors", "revolutions_needed",
                     "a90_vs_revolutions", "summary_primary", "summary", "leakage")
 #: Figures of the fault-type section (drawn whenever the page is given the fault tables, a dataset of
-#: the pitch crack only saying so), and its tables (of a dataset with tooth faults).
+#: the pitch crack only saying so), and the tables of every dataset with tooth faults (``fault_severity``
+#: needs a fault of two severities, ``fault_noise`` the train_clean_test_noisy protocol).
 FAULT_FIGURES = ("fault_confusion",)
-FAULT_TABLES = ("fault_detection", "fault_classifiers", "fault_severity", "fault_detection_metrics")
+FAULT_TABLES = ("fault_detection", "fault_classifiers", "fault_detection_metrics")
 #: The fault-type benchmark's tables the page reads (``<name>.parquet``, :mod:`gearlib.ml.fault_types`).
 FAULT_INPUTS = ("fault_scores", "fault_confusion", "fault_recall", "fault_severity", "fault_detection_metrics",
                 "fault_pod")
