@@ -220,6 +220,10 @@ def test_card_reports_this_runs_benchmark(run):
     assert "#" + headline in found
     best = summary[summary.index("\n#### Best detector per protocol"):summary.index("\n#### Reference")]
     assert best.replace("\n#", "\n##") in found
+    # and its fault-type section, one level down: detection per fault type and the fault-type classifiers
+    faults = summary[summary.index("## Fault types"):]
+    per_fault = faults[faults.index("### Detection per fault type"):faults.index("### Fault-type classification")]
+    assert "#" + per_fault.replace("\n#", "\n##") in found
 
 
 def test_baseline_records_stay_out_of_the_tables_and_each_run_uses_its_own(run, test_config):

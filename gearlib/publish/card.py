@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
-from typing import Any
+from typing import Any, Mapping
 
 import pandas as pd
 
@@ -19,38 +19,48 @@ from gearlib.core.templates import render
 from gearlib.data.card import dataset_card
 from gearlib.data.descriptors import card_front_matter, croissant, datapackage
 from gearlib.data.schema import TABLES
-from gearlib.ml.config import DetectionConfig
+from gearlib.ml.config import BenchmarkConfig, DetectionConfig, FaultConfig
+from gearlib.ml.fault_findings import fault_markdown
 from gearlib.ml.findings import findings_markdown
 from gearlib.signals.features import FEATURE_NAMES
 
 
 def benchmark_findings(features_path: str | Path, detection_metrics_path: str | Path, pod_path: str | Path,
-                       benchmark: dict[str, Any]) -> str:
+                       benchmark: dict[str, Any], fault_paths: Mapping[str, str | Path] | None = None) -> str:
     """The card's section on what the benchmark of these tables found.
 
     The detection-capability tables of the benchmark's ``summary.md``
-    (:func:`gearlib.ml.findings.findings_markdown`), one heading level down, after the words of
+    (:func:`gearlib.ml.findings.findings_markdown`), and with ``fault_paths`` (the benchmark's
+    ``fault_*.parquet`` by name, :data:`gearlib.ml.fault_types.COLUMNS`) its fault-type section
+    (:func:`gearlib.ml.fault_findings.fault_markdown`), one heading level down, after the words of
     ``gearlib/templates/benchmark_findings.md.j2``.
 
     Raises
     ------
     ValueError
-        If the detection tables were computed on another ``features.parquet`` (their recorded
+        If the benchmark's tables were computed on another ``features.parquet`` (their recorded
         sha256 differs).
     """
     digest = sha256(features_path)
-    for path in (detection_metrics_path, pod_path):
+    fault_paths = dict(fault_paths or {})
+    for path in (detection_metrics_path, pod_path, *fault_paths.values()):
         recorded = read_metadata(path).get("dataset_sha256")
         if recorded != digest:
             raise ValueError(f"{path} is the benchmark of features.parquet sha256 {recorded}, not of "
                              f"{features_path} ({digest}): rerun the benchmark")
     section = findings_markdown(pd.read_parquet(detection_metrics_path), pd.read_parquet(pod_path),
                                 DetectionConfig.from_dict(benchmark["detection"], FEATURE_NAMES), level=3)
+    if fault_paths:
+        cfg = BenchmarkConfig.from_dict(benchmark)
+        faults = fault_markdown({name: pd.read_parquet(path) for name, path in fault_paths.items()},
+                                FaultConfig.from_dict(cfg.faults, cfg.detection, FEATURE_NAMES), level=3)
+        section = section.rstrip() + ("\n\n" + faults if faults else "")
     return render("benchmark_findings.md.j2", benchmark=benchmark, section=section.rstrip())
 
 
 def write_card(out_dir: str | Path, config: dict[str, Any], detection_metrics_path: str | Path,
-               pod_path: str | Path, benchmark: dict[str, Any]) -> dict[str, Path]:
+               pod_path: str | Path, benchmark: dict[str, Any],
+               fault_paths: Mapping[str, str | Path] | None = None) -> dict[str, Path]:
     """Write the card ``README.md`` (Hugging Face front matter), ``croissant.json`` and
     ``datapackage.json`` (last, with the sha256 of every other file) of the tables in ``out_dir``.
 
@@ -65,6 +75,8 @@ def write_card(out_dir: str | Path, config: dict[str, Any], detection_metrics_pa
         (:func:`benchmark_findings`).
     benchmark : dict
         The ``benchmark`` section of the configuration.
+    fault_paths : mapping of str to path, optional
+        The benchmark's fault-type tables by name (:func:`benchmark_findings`).
 
     Returns
     -------
@@ -73,7 +85,7 @@ def write_card(out_dir: str | Path, config: dict[str, Any], detection_metrics_pa
     """
     out = Path(out_dir)
     paths = {name: out / f"{name}.parquet" for name in TABLES}
-    findings = benchmark_findings(paths["features"], detection_metrics_path, pod_path, benchmark)
+    findings = benchmark_findings(paths["features"], detection_metrics_path, pod_path, benchmark, fault_paths)
     features, runs = pd.read_parquet(paths["features"]), pd.read_parquet(paths["runs"])
     windows = pd.read_parquet(paths["windows"], columns=["speed_rpm", "samples"])
     records = pd.read_parquet(paths["records"], columns=["channel", "revolutions_averaged"])

@@ -1,5 +1,7 @@
 # The published dataset: the tables (features, raw windows, record-level averages, runs), then, once the benchmark has
-# run on them, the card that says what it found and the descriptors holding every file's sha256.
+# run on them, the card that says what it found (the fault-type benchmark's tables too) and the descriptors holding
+# every file's sha256.
+from gearlib.ml.fault_types import COLUMNS as FAULT_BENCHMARK_TABLES
 
 
 rule dataset:
@@ -26,6 +28,7 @@ rule dataset_card:
         tables=dataset_tables(),
         detection_metrics="data/benchmark/detection_metrics.parquet",
         pod="data/benchmark/pod.parquet",
+        **{name: f"data/benchmark/{name}.parquet" for name in FAULT_BENCHMARK_TABLES},
     output:
         card="data/dataset/README.md",
         croissant="data/dataset/croissant.json",
