@@ -74,6 +74,19 @@ simulation:
                                    # repeats the one a period before to this fraction of each channel's std
                                    # (gearlib.dynamics.record; measured 1e-14 to 1e-10 on the default grid),
                                    # else it is integrated in full
+  mesh_angle: nominal              # where the mesh stiffness and static error are read (gearlib.dynamics.model): nominal,
+                                   # the pinion's nominal angle (the paper's model), or actual, nominal plus its torsional
+                                   # vibration angle. nominal: actual changes the responses by 0.6-3 % of each channel's
+                                   # std (rms) through the mesh phase, not by round-off (README: The mesh at the actual angle)
+  speed_profile:                   # the drive's nominal speed n(t) from the start of the transient (gearlib.dynamics.
+                                   # speed_profile); n(0) is the run's speed_rpm. The workflow runs constant speeds only
+    kind: constant                 # constant (the paper's runs), ramp, sinusoidal or table
+    end_rpm: 1500.0                # ramp: speed_rpm until start_s, linearly to end_rpm over ramp_s, then end_rpm. The
+    start_s: 0.1                   # defaults are issue 21's check, 600 -> 1500 rpm over 1 s, from where the default
+    ramp_s: 1.0                    # transient ends
+    amplitude_rpm: null            # sinusoidal: speed_rpm + amplitude_rpm sin(2 pi frequency_hz t). No defaults: no
+    frequency_hz: null             # measured speed fluctuation of this drive exists
+    file: null                     # table: a CSV with columns time_s [s] and speed_rpm [rpm], from time_s = 0 at speed_rpm
 
 # Tooth faults besides the pitch crack (gearlib.physics.faults), each on pinion tooth 0, with their severities
 # in the unit of the key. Every severity grid and parameter here is an assumption (no measured fault of this

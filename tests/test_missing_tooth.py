@@ -9,7 +9,8 @@ import pytest
 
 from gearlib.core.parameters import GearPair, ParameterError, System, load_config
 from gearlib.dynamics.model import DOF_NAMES, base_radii_m, build_model
-from gearlib.dynamics.simulate import integrate, simulate, step_for_output
+from gearlib.dynamics.simulate import integrate, simulate
+from gearlib.dynamics.step import step_for_output
 from gearlib.physics.gear_errors import draw_errors, mesh_excitation
 from gearlib.physics.mesh_stiffness import StiffnessModel, mesh_stiffness_revolution
 from test_simulate import dop853_reference

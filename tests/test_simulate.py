@@ -21,9 +21,8 @@ from gearlib.dynamics.simulate import (
     SimulationDiverged,
     integrate,
     simulate,
-    stable_step_s,
-    step_for_output,
 )
+from gearlib.dynamics.step import stable_step_s, step_for_output
 
 CONFIG = load_config()
 SYSTEM = System.from_config(CONFIG)
@@ -252,7 +251,7 @@ def test_unstable_requested_step_is_refused_with_the_allowed_maximum():
 
 
 def test_rk4_stability_region_ends_where_the_literature_puts_it():
-    from gearlib.dynamics.simulate import _rk4_ray_limit
+    from gearlib.dynamics.step import _rk4_ray_limit
 
     assert _rk4_ray_limit(-1.0 + 0j) == pytest.approx(2.785293563405282, rel=1e-9)  # real axis
     assert _rk4_ray_limit(1j) == pytest.approx(2 * math.sqrt(2), rel=1e-9)  # imaginary axis

@@ -19,11 +19,42 @@ where f is the backlash function (dead zone of +-b_n/2). The paper writes c_m f(
 backlash function applied to a velocity; damping the relative velocity only in contact is the
 usual model and the default here (``damping_across_gap=True`` damps across the gap too, for
 comparison; the two differ only when the teeth separate). As in every spring-damper contact,
-F_m can turn slightly negative just before separation, when the damper pulls. The mesh stiffness k_m follows the pinion's nominal rotation angle
-theta = 2 pi n / 60 t (mod 2 pi). T_p drives disk 1, T_e = T_p z2 / z1 loads disk 6.
+F_m can turn slightly negative just before separation, when the damper pulls. T_p drives disk 1,
+T_e = T_p z2 / z1 loads disk 6. Everything is in SI units.
 
-The coordinates are deviations from the nominal rigid rotation: with balanced torques the free
-torsional chain has one rigid-body mode of zero frequency. Everything is in SI units.
+Rigid-body rotation and vibration
+    Each disk's angle is its line's nominal rotation plus its torsional coordinate:
+    phi_i = rho_i Phi(t) + theta_i, with rho_i = 1 on the pinion line (disks 1, 2, 3) and
+    rho_i = z1 / z2 = r_b1 / r_b2 on the gear line (4, 5, 6), Phi(t) = int_0^t Omega dt' the
+    nominal angle of the drive's speed profile [rad] (:mod:`gearlib.dynamics.speed_profile`;
+    Omega t at constant speed). The gear's coordinates count in its own sense of rotation, so
+    the nominal rotation is theta-free: it twists no shaft and leaves u unchanged
+    (r_b1 Phi - r_b2 rho Phi = 0), and only the theta_i enter the forces. They still hold the
+    free torsional chain's rigid-body mode (1, 1, 1, rho, rho, rho) of zero frequency, which the
+    balanced torques leave unloaded (T_p - rho T_e = 0).
+
+Inertial torques of a speed profile
+    With J_i d²phi_i/dt² = J_i (rho_i dOmega/dt + d²theta_i/dt²), an accelerating drive puts
+    the inertial torque -J_i rho_i dOmega/dt [N·m] on each disk i in these coordinates: -J_i
+    dOmega/dt on disks 1-3 and -J_i (z1/z2) dOmega/dt on disks 4-6. The speed is imposed on the
+    rigid-body rotation: the drive (disk 1) supplies, beside T_p, the feed-forward torque
+    J_eq dOmega/dt with J_eq = sum_i rho_i² J_i (the train's inertia referred to the pinion
+    shaft), the torque a speed-controlled motor with ideal feed-forward and no feedback (gains
+    0) gives. The generalised force on the rigid-body mode is then J_eq dOmega/dt - sum_i
+    rho_i² J_i dOmega/dt = 0, so the train follows Phi(t) exactly and every disk, the drive's
+    included, vibrates freely about it as at constant speed; at constant speed the model is the
+    constant-speed model. Quasi-statically the gear line's inertia torque passes through the
+    mesh: the mean mesh force is (T_e + rho (J_4 + J_5 + J_6) dOmega/dt) / r_b2 (``Model.inertial_torques``).
+    A load that fluctuates would drive the rigid-body mode, which needs feedback (not modelled).
+
+The pinion's angle at the mesh
+    ``mesh_angle = "nominal"`` reads k_m and e at the nominal angle Phi(t) (the paper's model).
+    ``"actual"`` reads them at the pinion's actual angle Phi(t) + theta_2 - theta_2s, theta_2s
+    its coordinate in the static equilibrium at angle 0 (``Model.static_state``, where a run
+    starts), so that the tables' angle 0 is the pinion's position at t = 0 under both readings.
+    The force stays r_b F_m on each gear: an involute contact's force acts along the line of
+    action wherever the contact sits, so no torque (1/2) dk_m/dphi f(u)² joins it; the angle
+    only says where on the path the contact is.
 
 The paper integrates a dimensionless form (time omega_n t, displacements over b_c = b_n / 2).
 Its torsional coordinate theta_i / b_c mixes radians and metres, and its coefficients
@@ -42,6 +73,9 @@ import scipy.linalg
 
 from gearlib.physics.geometry import tooth_profile
 from gearlib.core.parameters import GearPair, ParameterError, System, check_integer, load_torque_Nm
+from gearlib.dynamics import _kernels
+from gearlib.dynamics import speed_profile as profiles
+from gearlib.dynamics.speed_profile import SpeedProfile
 
 N_DOF = 12
 DOF_NAMES = tuple(f"y{i}" for i in range(1, 7)) + tuple(f"theta{i}" for i in range(1, 7))
@@ -56,6 +90,8 @@ MESH_DOFS = ("y2", "y5", "theta2", "theta5")  # coordinates in u, weights (1, -1
 _COUPLING_DOFS = np.array([[DOF_NAMES.index(a), DOF_NAMES.index(b)] for a, b in COUPLINGS], dtype=np.int64)
 _GROUND_DOFS = np.array([DOF_NAMES.index(a) for a in GROUNDS], dtype=np.int64)
 _MESH_DOFS = np.array([DOF_NAMES.index(a) for a in MESH_DOFS], dtype=np.int64)
+assert DOF_NAMES[_kernels.PINION_TORSION] == "theta2"  # the kernels read the pinion's angle there
+MESH_ANGLES = ("nominal", "actual")  # where the mesh tables are read (module docstring)
 
 
 def base_radii_m(gears: GearPair) -> tuple[float, float]:
@@ -92,7 +128,14 @@ class Model:
     error_table : ndarray, shape (N,)
         Static transmission error e added to u, same grid [m] (zeros if none).
     table_rate : float
-        Table samples passed per unit time, N n / (60 R) [1/s], R the pinion revolutions the tables span.
+        Table samples passed per unit time at the speed profile's start speed n_0, N n_0 / (60 R)
+        [1/s], R the pinion revolutions the tables span (the constant-speed engine's rate).
+    samples_per_rad : float
+        Table samples per radian of pinion angle, N / (2 pi R) [1/rad].
+    speed_profile : SpeedProfile
+        The drive's nominal speed n(t) (:mod:`gearlib.dynamics.speed_profile`).
+    mesh_angle : str
+        Where the tables are read: ``"nominal"`` or ``"actual"`` angle (module docstring).
     half_backlash : float
         b_n / 2 [m].
     mesh_damping : float
@@ -117,6 +160,37 @@ class Model:
     mesh_damping: float
     damping_across_gap: bool
     mean_mesh_stiffness: float
+    samples_per_rad: float
+    speed_profile: SpeedProfile
+    mesh_angle: str = "nominal"
+
+    @property
+    def uses_angle_kernel(self) -> bool:
+        """Whether the mesh is read at a state-dependent angle or the speed varies
+        (:func:`gearlib.dynamics._kernels.rk4_run_angle`), not at Omega t (``rk4_run``)."""
+        return self.mesh_angle == "actual" or not self.speed_profile.is_constant
+
+    def inertial_torques(self) -> np.ndarray:
+        """Generalised forces per unit drive acceleration dOmega/dt [N·m per rad/s²] (module docstring).
+
+        -rho_i J_i on each disk's torsion (rho_i = 1 on the pinion line, r_b1 / r_b2 on the gear
+        line), plus the drive's feed-forward J_eq = sum_i rho_i² J_i on disk 1; zero on the
+        translations. Their sum weighted by rho_i, the force on the rigid-body mode, is zero.
+        """
+        rho = np.zeros(N_DOF)
+        rho[[_TH[1], _TH[2], _TH[3]]] = 1.0
+        rho[[_TH[4], _TH[5], _TH[6]]] = -self.mesh_coefficients[2] / self.mesh_coefficients[3]
+        torque = -rho * self.mass
+        torque[_TH[1]] += float(np.sum(rho**2 * self.mass))
+        return torque
+
+    def motion_args(self) -> tuple:
+        """``(motion, knots, sine)`` of :func:`gearlib.dynamics._kernels.rk4_run_angle` (its module docstring)."""
+        gain = self.samples_per_rad if self.mesh_angle == "actual" else 0.0
+        w0, knots, sine = self.speed_profile.kernel_args()
+        motion = (w0, float(self.samples_per_rad), float(gain), float(self.static_state()[_TH[2]]),
+                  self.inertial_torques())
+        return motion, knots, sine
 
     def kernel_args(self) -> tuple:
         """The parameter tuple ``p`` of :mod:`gearlib.dynamics._kernels` (elements in the module's layout)."""
@@ -213,6 +287,7 @@ def build_model(
     static_error_m: np.ndarray | None = None,
     damping_across_gap: bool = False,
     table_revolutions: int = 1,
+    mesh_angle: str = "nominal",
 ) -> Model:
     """Assemble the 12-DOF model of ``system`` at one operating point.
 
@@ -225,19 +300,25 @@ def build_model(
         sampled [N/m].
     input_torque_Nm : float
         Input torque T_p [N·m]; the load torque is T_e = T_p z2 / z1.
-    speed_rpm : float
-        Pinion speed n [rpm]: the table is read at theta = 2 pi n / 60 t.
+    speed_rpm : float or SpeedProfile
+        Pinion speed n [rpm], constant, or its profile n(t) (:mod:`gearlib.dynamics.speed_profile`).
     static_error_m : ndarray, shape (N,), optional
         Static transmission error e on the same grid, added to u [m].
     damping_across_gap : bool
         Damp the relative velocity inside the backlash as well (default: only in contact).
     table_revolutions : int
         Pinion revolutions the tables span (their period; 5 for the tooth pairings of a 36/90 pair).
+    mesh_angle : str
+        Read the tables at the ``"nominal"`` or the ``"actual"`` pinion angle (module docstring).
 
     Returns
     -------
     Model
     """
+    if mesh_angle not in MESH_ANGLES:
+        raise ParameterError(f"mesh_angle = {mesh_angle!r}: allowed {', '.join(MESH_ANGLES)}")
+    profile = speed_rpm if isinstance(speed_rpm, SpeedProfile) else profiles.constant(speed_rpm)
+    revolutions = check_integer("table_revolutions", table_revolutions, 1)
     table = np.ascontiguousarray(stiffness_N_per_m, dtype=np.float64)
     error = (np.zeros_like(table) if static_error_m is None
              else np.ascontiguousarray(static_error_m, dtype=np.float64))
@@ -263,11 +344,14 @@ def build_model(
         mesh_coefficients=np.array([1.0, -1.0, rb1, -rb2]),
         stiffness_table=table,
         error_table=error,
-        table_rate=table.size * speed_rpm / 60.0 / check_integer("table_revolutions", table_revolutions, 1),
+        table_rate=table.size * profile.start_rpm / 60.0 / revolutions,
         half_backlash=0.5 * system.backlash_m,
         mesh_damping=system.mesh_damping_N_s_per_m,
         damping_across_gap=bool(damping_across_gap),
         mean_mesh_stiffness=system.mean_mesh_stiffness_N_per_m,
+        samples_per_rad=table.size / (2.0 * math.pi * revolutions),
+        speed_profile=profile,
+        mesh_angle=mesh_angle,
     )
 
 
@@ -323,6 +407,9 @@ def to_dimensionless(model: Model) -> tuple[Model, DimensionlessScales]:
     DimensionlessScales
         The scales that map its states and outputs back to SI.
     """
+    if model.uses_angle_kernel:
+        raise ParameterError(f"the dimensionless form is of the constant-speed model at the nominal angle, not of "
+                             f"mesh_angle = {model.mesh_angle!r} with a {model.speed_profile.kind} speed")
     if model.half_backlash <= 0.0:
         raise ParameterError("backlash_m = 0 leaves the dimensionless form undefined: allowed range (0, 0.001] m")
     m2, m5 = model.mass[_Y[2]], model.mass[_Y[5]]

@@ -10,7 +10,7 @@ one a period before it on every channel to ``periodic_rtol`` of the channel's st
 deviation, and records how to extend it (:func:`full_record`). A run that fails the check, or
 whose period is not a whole number of output samples, is integrated over the whole record, and
 its metadata says why. The engine looks the mesh up at each step's phase in the period
-(:func:`gearlib.dynamics.simulate.table_period_steps`), so the repeat is exact to rounding.
+(:func:`gearlib.dynamics.step.table_period_steps`), so the repeat is exact to rounding.
 
 Sensor noise is added to the whole extended record afterwards (:mod:`gearlib.signals.noise`):
 every sample gets a fresh draw.

@@ -12,6 +12,7 @@ import pandas as pd
 from gearlib.core.channels import channel_unit
 from gearlib.core.io import write_parquet
 from gearlib.core.parameters import System, load_config, load_torque_Nm
+from gearlib.dynamics import speed_profile
 from gearlib.dynamics.simulate import check_operating_point, simulate
 from gearlib.physics.faults import FaultCase
 from gearlib.physics.stiffness_table import stiffness_table_from_config
@@ -39,7 +40,8 @@ def write_simulation(
     crack_depth_m : float
         Crack depth q [m] (mesh stiffness from :func:`gearlib.physics.stiffness_table.stiffness_table_from_config`).
     input_torque_Nm, speed_rpm, duration_s : float
-        T_p [N·m], pinion speed [rpm], recorded duration after the transient [s].
+        T_p [N·m], pinion speed [rpm] (at t = 0 under the configuration's ``simulation.speed_profile``,
+        :func:`gearlib.dynamics.speed_profile.from_config`), recorded duration after the transient [s].
     fs_hz : float, optional
         Output sampling rate [Hz]; default ``simulation.fs_hz`` of the configuration.
     config_path : str or Path, optional
@@ -63,11 +65,13 @@ def write_simulation(
     fs = float(sim["fs_hz"] if fs_hz is None else fs_hz)
     transient = float(sim["transient_s"])
     safety = float(sim["step_safety"])
-    # the operating point is checked before the stiffness table is computed
+    # the operating point and the speed profile are checked before the stiffness table is computed
     check_operating_point(input_torque_Nm, speed_rpm, duration_s, fs, transient, safety)
+    profile = speed_profile.from_config(sim["speed_profile"], speed_rpm)
     table = stiffness_table_from_config(config, crack_depth_m, fault=fault)
-    df = simulate(system, table["mesh_stiffness_N_per_m"].to_numpy(), input_torque_Nm, speed_rpm,
-                  duration_s, fs, transient, step_safety=safety, progress=progress, sensor=sensor_config(config))
+    df = simulate(system, table["mesh_stiffness_N_per_m"].to_numpy(), input_torque_Nm, profile,
+                  duration_s, fs, transient, step_safety=safety, progress=progress, sensor=sensor_config(config),
+                  mesh_angle=sim["mesh_angle"])
     metadata = signal_metadata(df, system, config, crack_depth_m, input_torque_Nm, speed_rpm, fs, transient,
                                duration_s)
     if fault is not None:
@@ -90,8 +94,8 @@ def signal_metadata(df: pd.DataFrame, system: System, config: dict, crack_depth_
     config : dict
         The merged configuration, recorded whole.
     crack_depth_m, input_torque_Nm, speed_rpm, fs_hz, transient_s, duration_s : float
-        q [m], T_p [N·m], pinion speed [rpm], sampling rate [Hz], discarded start [s] and
-        recorded duration [s] of the run.
+        q [m], T_p [N·m], pinion speed [rpm] (at t = 0 of a speed profile), sampling rate [Hz],
+        discarded start [s] and recorded duration [s] of the run.
     """
     return {
         "crack_depth_m": float(crack_depth_m),
@@ -105,6 +109,8 @@ def signal_metadata(df: pd.DataFrame, system: System, config: dict, crack_depth_
         "duration_s": float(duration_s),
         "dt_s": df.attrs["dt_s"],
         "anti_alias_cutoff_hz": df.attrs["anti_alias_cutoff_hz"],
+        "mesh_angle": df.attrs["mesh_angle"],
+        "speed_profile": df.attrs["speed_profile"],
         "channels": list(df.columns[1:]),
         "stiffness_method": config["stiffness"]["method"],
         "config": config,

@@ -5,25 +5,23 @@ and returns the chosen channels, sampled at ``fs_hz`` after a discarded transien
 :func:`gearlib.dynamics.signal_file.write_simulation` does the same from the configuration and
 writes a Parquet file (CLI ``gearlib simulate``).
 
-The step
-    Explicit RK4 is stable for a step dt only if lambda dt lies in its stability region for
-    every eigenvalue lambda of the linearised system (about 2.785 / |lambda| on the negative
-    real axis, 2.828 / |lambda| on the imaginary axis). The torsional damping of the paper
-    puts an eigenvalue near -2e6 1/s, so dt must stay below about 1.4 us. :func:`stable_step_s`
-    finds the largest stable step exactly, ray by ray, for the system linearised in contact at
-    k_m0 and at the smallest and largest stiffness of the table; the default step is
-    ``step_safety`` times that, shortened so that a whole number of steps spans one output
-    sample 1 / fs. A requested ``dt_s`` outside the stable range is refused.
-
 Start
     From rest in static equilibrium at the mesh stiffness of angle 0 (the table's first value):
     the shafts wound up by T_p, the teeth deflected by T_p / (r_b1 k_m) beyond the half backlash.
     Only the stiffness variation is then a transient, which the heavily damped system sheds in
     tens of milliseconds (its slowest non-rigid eigenvalue is about -460 1/s).
 
+Mesh angle and speed
+    ``mesh_angle`` reads the mesh tables at the pinion's nominal or actual angle, and
+    ``speed_rpm`` may be a speed profile (:mod:`gearlib.dynamics.model`,
+    :mod:`gearlib.dynamics.speed_profile`). The nominal angle at constant speed runs the
+    constant-speed kernel (:func:`gearlib.dynamics._kernels.rk4_run`); anything else the
+    angle-indexed one (``rk4_run_angle``). The step and the highest speed it allows are in
+    :mod:`gearlib.dynamics.step`.
+
 Output
     Column ``time_s`` is the time since the start [s] (the first row lies at the end of the
-    transient), so the pinion's nominal angle is 2 pi n / 60 time_s. The transient and the
+    transient), so the pinion's nominal angle is 2 pi n / 60 time_s (Phi(time_s) of a profile). The transient and the
     duration are rounded to whole output samples. ``dte`` is u, the argument of the backlash
     function: y2 - y5 + r_b1 theta2 - r_b2 theta5 plus the static error, if any.
 
@@ -45,7 +43,6 @@ Anti-aliasing
 from __future__ import annotations
 
 import functools
-import math
 
 import numpy as np
 import pandas as pd
@@ -54,9 +51,11 @@ from gearlib.core.channels import DEFAULT_CHANNELS
 from gearlib.core.parameters import ParameterError, System, check_range
 from gearlib.dynamics import _kernels
 from gearlib.dynamics.model import DOF_NAMES, GROUNDS, Model, build_model
+from gearlib.dynamics.speed_profile import SpeedProfile
+from gearlib.dynamics.step import check_speed, step_for_output, table_period_steps
 from gearlib.sensors.housing import bearing_force_N, check_resonances, housing_acceleration
 from gearlib.sensors.path import SensorPath
-from gearlib.sensors.tachometer import TACHO_DOF, shaft_angle_rad, tacho_voltage
+from gearlib.sensors.tachometer import TACHO_DOF, tacho_voltage
 
 _KINDS = {"disp": _kernels.DISP, "vel": _kernels.VEL, "acc": _kernels.ACC}
 ALL_CHANNELS = tuple(f"{k}_{d}" for k in _KINDS for d in DOF_NAMES) + ("dte", "mesh_force")
@@ -98,43 +97,14 @@ def _channel_codes(channels) -> tuple[np.ndarray, np.ndarray]:
     return np.array(kinds, dtype=np.int64), np.array(dofs, dtype=np.uint32)
 
 
-def _rk4_amplification(z):
-    """|R(z)| of classic RK4, R(z) = 1 + z + z^2/2 + z^3/6 + z^4/24: the growth of one step."""
-    return np.abs(1 + z + z**2 / 2 + z**3 / 6 + z**4 / 24)
-
-
-def _rk4_ray_limit(direction: complex) -> float:
-    """Largest r with |R(r d)| <= 1 along the ray of direction d (|d| = 1, Re d <= 0)."""
-    # the stability region meets every ray of the closed left half-plane in one segment from 0
-    # to between 2.5 and 2.9: scan finely to bracket its end, then refine
-    from scipy.optimize import brentq
-
-    grid = np.linspace(1e-3, 3.0, 3000)
-    outside = _rk4_amplification(grid * direction) > 1.0 + 1e-13
-    k = int(np.argmax(outside))
-    return float(brentq(lambda r: _rk4_amplification(r * direction) - 1.0, grid[k - 1], grid[k], xtol=1e-12))
-
-
-def stable_step_s(model: Model) -> float:
-    """Largest RK4 step [s] stable for the model linearised in contact.
-
-    The eigenvalues lambda of the state matrix at k_m0 and at the table's smallest and largest
-    stiffness are each checked along their own ray: dt <= r(arg lambda) / |lambda|, with r the
-    end of the RK4 stability region along that ray (2.785 on the negative real axis, 2.828 on
-    the imaginary axis). The rigid-body pair (lambda = 0) imposes nothing; round-off positive
-    real parts of undamped modes are clipped to zero.
-    """
-    ks = {model.mean_mesh_stiffness, float(model.stiffness_table.min()), float(model.stiffness_table.max())}
-    lam = np.concatenate([model.eigenvalues(k) for k in ks])
-    lam = lam[np.abs(lam) > 1e-9 * np.abs(lam).max()]
-    lam = np.minimum(lam.real, 0.0) + 1j * np.abs(lam.imag)  # conjugates share their limit
-    return float(min(_rk4_ray_limit(v / abs(v)) / abs(v) for v in lam))
-
-
 def check_operating_point(input_torque_Nm, speed_rpm, duration_s, fs_hz, transient_s, step_safety):
-    """Refuse an operating point or sampling out of range (`ParameterError`), before any work."""
+    """Refuse an operating point or sampling out of range (`ParameterError`), before any work.
+
+    ``speed_rpm`` is a speed [rpm] or a :class:`SpeedProfile` (checked when it was made; its start speed here).
+    """
     check_range("input_torque_Nm", input_torque_Nm, -1e5, 1e5, unit="N·m")
-    check_range("speed_rpm", speed_rpm, 0.0, 1e5, low_open=True, unit="rpm")
+    start = speed_rpm.start_rpm if isinstance(speed_rpm, SpeedProfile) else speed_rpm
+    check_range("speed_rpm", start, 0.0, 1e5, low_open=True, unit="rpm")
     check_range("duration_s", duration_s, 0.0, 1e4, low_open=True, unit="s")
     check_range("fs_hz", fs_hz, 0.0, 1e8, low_open=True, unit="Hz")
     check_range("transient_s", transient_s, 0.0, 1e4, unit="s")
@@ -154,52 +124,6 @@ def _check_tables(stiffness_N_per_m, static_error_m) -> None:
         if e.shape != k.shape or not np.all(np.isfinite(e)):
             raise ParameterError(f"static_error_m must hold {k.size} finite values [m] on the grid "
                                  "of stiffness_N_per_m")
-
-
-def step_for_output(model: Model, fs_hz: float, dt_s: float | None, step_safety: float) -> tuple[float, int]:
-    """The integration step [s] and the steps per output sample.
-
-    Without ``dt_s``: ``step_safety`` times :func:`stable_step_s`, shortened to 1 / (fs d) with
-    d a whole number of steps per sample. Of the d from the smallest that fits up to twice it,
-    the first whose step also divides the stiffness table's interval is taken (if any): the
-    interpolated mesh stiffness has its corners at the table's points, and a corner inside a
-    step costs RK4 its order there. With corners on step boundaries the error is the same in
-    every mesh period, so the healthy response stays free of shaft-order lines; otherwise the
-    corners fall at a different place in the steps of each mesh period, which leaves lines of
-    the discretisation error at their beat frequency. With ``dt_s``: it must be stable and
-    divide 1 / fs.
-
-    Raises
-    ------
-    ParameterError
-        ``dt_s`` outside (0, stable limit] or not dividing the output period.
-    """
-    limit = stable_step_s(model)
-    if dt_s is None:
-        smallest = max(1, math.ceil(1.0 / (fs_hz * step_safety * limit) - 1e-9))
-        for decim in range(smallest, 2 * smallest + 1):
-            steps_per_point = fs_hz * decim / model.table_rate
-            if abs(steps_per_point - round(steps_per_point)) < 1e-9 * steps_per_point:
-                break
-        else:
-            decim = smallest
-        return 1.0 / (fs_hz * decim), decim
-    check_range("dt_s", dt_s, 0.0, limit, low_open=True, unit="s (RK4 stability limit of this system)")
-    ratio = 1.0 / (fs_hz * dt_s)
-    decim = round(ratio)
-    if decim < 1 or abs(ratio - decim) > 1e-9 * ratio:
-        raise ParameterError(f"dt_s = {dt_s!r} s must divide the output period 1/fs_hz = {1 / fs_hz:g} s "
-                             f"(1/(fs_hz dt_s) = {ratio:.9g} is not a whole number)")
-    return 1.0 / (fs_hz * decim), decim
-
-
-def table_period_steps(model: Model, dt: float) -> int:
-    """Steps of ``dt`` in one period of the model's mesh tables, or 0 if that is not a whole number
-    (to a relative 1e-9): where it is, the engine looks the mesh up at each step's phase in the
-    period, so a steady-state response repeats exactly (:func:`gearlib.dynamics._kernels.rk4_run`)."""
-    steps = model.stiffness_table.size / (model.table_rate * dt)
-    whole = round(steps)
-    return int(whole) if whole > 0 and abs(steps - whole) <= 1e-9 * steps else 0
 
 
 def integrate(model: Model, x0: np.ndarray, dt: float, decim: int, skip: int, n_out: int,
@@ -247,6 +171,15 @@ def integrate(model: Model, x0: np.ndarray, dt: float, decim: int, skip: int, n_
     x = np.array(x0, dtype=np.float64)
     p = model.kernel_args()
     table_steps = table_period_steps(model, dt)
+    if model.uses_angle_kernel:
+        motion, knots, sine = model.motion_args()
+
+        def run(g, n):
+            return _kernels.rk4_run_angle(x, g, n, decim, dt, skip, out, kinds, dofs, p, motion, knots, sine,
+                                          average, table_steps)
+    else:
+        def run(g, n):
+            return _kernels.rk4_run(x, g, n, decim, dt, skip, out, kinds, dofs, p, average, table_steps)
     total = skip + n_out
     chunk = max(1, _CHUNK_STEPS // decim)
     with tqdm(total=total * decim, unit="step", unit_scale=True, disable=not progress,
@@ -254,8 +187,7 @@ def integrate(model: Model, x0: np.ndarray, dt: float, decim: int, skip: int, n_
         g = 0
         while g < total:
             n = min(chunk, total - g)
-            status, period, index = _kernels.rk4_run(x, g, n, decim, dt, skip, out, kinds, dofs, p, average,
-                                                     table_steps)
+            status, period, index = run(g, n)
             if status:
                 nd = len(DOF_NAMES)
                 what = DOF_NAMES[index] if index < nd else f"d{DOF_NAMES[index - nd]}/dt"
@@ -285,6 +217,7 @@ def simulate(
     anti_alias: bool = True,
     table_revolutions: int = 1,
     sensor: SensorPath | None = None,
+    mesh_angle: str = "nominal",
 ) -> pd.DataFrame:
     """Time response of the gear-rotor-bearing system, from rest in static equilibrium.
 
@@ -297,8 +230,9 @@ def simulate(
         sampled [N/m].
     input_torque_Nm : float
         Input torque T_p [N·m]; the load torque is T_e = T_p z2 / z1.
-    speed_rpm : float
-        Pinion speed n [rpm].
+    speed_rpm : float or SpeedProfile
+        Pinion speed n [rpm], or its profile n(t) from time 0, the start of the transient
+        (:mod:`gearlib.dynamics.speed_profile`).
     duration_s : float
         Recorded duration after the transient [s].
     fs_hz : float
@@ -328,6 +262,9 @@ def simulate(
         the internal grid ahead of the filter, and a transient in which the housing's modes
         settle). With ``tachometer``: a ``tacho`` column [V] from the pinion shaft's actual
         angle (:mod:`gearlib.sensors.tachometer`). Default: neither.
+    mesh_angle : str
+        Read the mesh tables at the pinion's ``"nominal"`` or ``"actual"`` angle
+        (:mod:`gearlib.dynamics.model`).
 
     Returns
     -------
@@ -335,12 +272,14 @@ def simulate(
         ``time_s`` [s] and one column per channel (SI units, :func:`gearlib.core.channels.channel_unit`), then the
         sensor channels, if any. The step
         used is in ``df.attrs["dt_s"]``, the filter's -6 dB frequency [Hz] in
-        ``df.attrs["anti_alias_cutoff_hz"]``.
+        ``df.attrs["anti_alias_cutoff_hz"]``, the mesh angle and the speed profile's parameters in
+        ``df.attrs["mesh_angle"]`` and ``df.attrs["speed_profile"]``.
 
     Raises
     ------
     ParameterError
-        Bad input, before any work.
+        Bad input, before any work; a speed above what the step allows
+        (:func:`gearlib.dynamics.step.check_speed`) before the integration.
     SimulationDiverged
         The state became non-finite.
     """
@@ -356,7 +295,7 @@ def simulate(
                                  "ahead of the anti-alias filter; allowed: True")
         check_resonances(sensor.housing.resonances, fs_hz, transient_s)
     model = build_model(system, stiffness_N_per_m, input_torque_Nm, speed_rpm, static_error_m,
-                        table_revolutions=table_revolutions)
+                        table_revolutions=table_revolutions, mesh_angle=mesh_angle)
     skip = round(transient_s * fs_hz)
     n_out = round(duration_s * fs_hz)
     channels = tuple(channels)
@@ -364,18 +303,22 @@ def simulate(
     recorded = channels + ((f"disp_{TACHO_DOF}",) if sensor.tachometer else ())
     if anti_alias:
         dt, decim = step_for_output(model, fs_hz * OVERSAMPLE, dt_s, step_safety)
+        check_speed(model, dt)
         out = _filtered_run(model, dt, decim, skip, n_out, recorded, progress, sensor.housing)
     else:
         dt, decim = step_for_output(model, fs_hz, dt_s, step_safety)
+        check_speed(model, dt)
         out, _ = integrate(model, model.static_state(), dt, decim, skip, n_out, recorded, progress)
     df = pd.DataFrame(out[:, :len(channels)], columns=list(channels))
     time_s = (skip + np.arange(n_out)) / fs_hz
     if sensor.housing:
         df["acc_housing"] = out[:, -1]
     if sensor.tachometer:
-        df["tacho"] = tacho_voltage(shaft_angle_rad(time_s, speed_rpm, out[:, len(channels)]))
+        df["tacho"] = tacho_voltage(model.speed_profile.angle_rad(time_s) + out[:, len(channels)])
     df.insert(0, "time_s", time_s)
     df.attrs["dt_s"] = dt
+    df.attrs["mesh_angle"] = mesh_angle
+    df.attrs["speed_profile"] = dict(model.speed_profile.parameters)
     df.attrs["anti_alias_cutoff_hz"] = ANTI_ALIAS_CUTOFF * fs_hz if anti_alias else None
     return df
 

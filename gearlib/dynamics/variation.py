@@ -262,9 +262,16 @@ def simulate_specimen(
 
     Raises
     ------
+    ParameterError
+        A ``simulation.speed_profile`` other than constant (before any work).
     gearlib.dynamics.simulate.SimulationDiverged
         If the integration blows up.
     """
+    sim = config["simulation"]
+    if sim["speed_profile"]["kind"] != "constant":
+        raise ParameterError(f"simulation.speed_profile.kind = {sim['speed_profile']['kind']!r}: the dataset's runs are "
+                             "at the grid's constant speeds (profiles as operating points are not built); allowed: "
+                             "constant")
     faulted = run_fault(crack_depth_mm, fault)
     if baseline and faulted["fault"] != HEALTHY:
         raise ParameterError(f"a baseline record is healthy: it has crack_depth_mm = {crack_depth_mm!r} and fault "
@@ -274,14 +281,14 @@ def simulate_specimen(
     factor = torque_factor(config, crack_depth_mm, input_torque_Nm, speed_rpm, specimen, baseline, case.get("case"))
     system = varied_system(System.from_config(config), drawn)
     excitation = mesh_excitation(drawn.errors, stiffness_table, system.gears)
-    sim = config["simulation"]
     torque = input_torque_Nm * factor
     transient = whole_revolutions_s(sim["transient_s"], speed_rpm)
     def integrated(length_s: float):
         return simulate(system, excitation.stiffness_N_per_m, input_torque_Nm=torque, speed_rpm=speed_rpm,
                         duration_s=length_s, fs_hz=sim["fs_hz"], transient_s=transient,
                         step_safety=sim["step_safety"], static_error_m=excitation.static_error_m,
-                        table_revolutions=excitation.revolutions, sensor=sensor_config(config))
+                        table_revolutions=excitation.revolutions, sensor=sensor_config(config),
+                        mesh_angle=sim["mesh_angle"])
 
     if integrate_s is None:
         signals, record = integrated(duration_s), {}

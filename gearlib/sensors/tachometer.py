@@ -4,7 +4,8 @@ The sensor
     An optical (or eddy-current) probe looks at the pinion shaft at its drive end, station 1,
     where a mark of arc ``MARK_WIDTH_RAD`` (reflective tape or a keyway) passes once per
     revolution. The shaft's actual angle is its nominal rotation plus the torsional coordinate,
-    phi(t) = 2 pi n t / 60 + theta_1(t). The probe sees the mark through a spot of Gaussian
+    phi(t) = Phi(t) + theta_1(t), Phi the drive's nominal angle (2 pi n t / 60 at constant speed;
+    :mod:`gearlib.dynamics.speed_profile`). The probe sees the mark through a spot of Gaussian
     profile (angular standard deviation ``EDGE_SIGMA_RAD``), so its output voltage is
 
         v(phi) = V/2 [erf(psi / (sqrt(2) sigma)) - erf((psi - w) / (sqrt(2) sigma))]
@@ -42,7 +43,3 @@ def tacho_voltage(shaft_angle_rad) -> np.ndarray:
     scale = np.sqrt(2.0) * EDGE_SIGMA_RAD
     return 0.5 * PULSE_HIGH_V * (erf(psi / scale) - erf((psi - MARK_WIDTH_RAD) / scale))
 
-
-def shaft_angle_rad(time_s, speed_rpm: float, theta_rad) -> np.ndarray:
-    """Actual shaft angle phi = 2 pi n t / 60 + theta [rad] at simulation times ``time_s`` [s]."""
-    return 2.0 * np.pi * float(speed_rpm) / 60.0 * np.asarray(time_s, dtype=float) + np.asarray(theta_rad, dtype=float)

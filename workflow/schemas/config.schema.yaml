@@ -195,6 +195,26 @@ properties:
       periodic_rtol: {type: number, exclusiveMinimum: 0, maximum: 1,
                       description: "largest periodicity error (fraction of a channel's std) at which a
                                     record repeats its period instead of being integrated in full"}
+      mesh_angle: {enum: [nominal, actual],
+                   description: "pinion angle at which the mesh stiffness and static error are read"}
+      speed_profile:
+        type: object
+        additionalProperties: false
+        description: "the drive's nominal speed n(t) from the start of the transient; n(0) is the run's speed_rpm"
+        properties:
+          kind: {enum: [constant, ramp, sinusoidal, table]}
+          end_rpm: {type: [number, "null"], minimum: 0, maximum: 100000,
+                    description: "ramp: the speed after the ramp [rpm]"}
+          start_s: {type: [number, "null"], minimum: 0, maximum: 10000,
+                    description: "ramp: its start [s]"}
+          ramp_s: {type: [number, "null"], exclusiveMinimum: 0, maximum: 10000,
+                   description: "ramp: its length [s]"}
+          amplitude_rpm: {type: [number, "null"], minimum: 0, maximum: 100000,
+                          description: "sinusoidal: the speed fluctuation's amplitude [rpm], at most speed_rpm"}
+          frequency_hz: {type: [number, "null"], exclusiveMinimum: 0, maximum: 10000,
+                         description: "sinusoidal: its frequency [Hz]"}
+          file: {type: [string, "null"],
+                 description: "table: a CSV file with columns time_s [s] and speed_rpm [rpm]"}
 
   grid:
     type: object
