@@ -120,6 +120,8 @@ def _add_bench(sub: argparse._SubParsersAction) -> None:
                       help="the workflow's simulate and features jobs: start-up against work, per job layout")
     what.add_argument("--batch", action="store_true",
                       help="runs per second of the batch engine against the same runs one by one")
+    what.add_argument("--mesh-angle", action="store_true",
+                      help="the angle-indexed RK4 kernel against the constant-speed one, interleaved in one process")
     p.add_argument("--config", default=None, metavar="FILE", help="YAML overriding the defaults (--pipeline, --batch)")
     p.set_defaults(func=_run_bench)
 
@@ -131,6 +133,8 @@ def _run_bench(args: argparse.Namespace) -> int:
         result, text = bench.run_pipeline_benchmark(args.config), bench.format_pipeline_benchmark
     elif args.batch:
         result, text = bench.run_batch_benchmark(args.config), bench.format_batch_benchmark
+    elif args.mesh_angle:
+        result, text = bench.run_kernel_benchmark(), bench.format_kernel_benchmark
     else:
         result, text = bench.run_benchmark(), bench.format_benchmark
     print(json.dumps(result, indent=2) if args.json else text(result))

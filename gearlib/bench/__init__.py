@@ -1,0 +1,17 @@
+"""Benchmarks (CLI ``gearlib bench``): the RK4 engine against scipy (:mod:`~gearlib.bench.engine`), the
+angle-indexed kernel against the constant-speed one (:mod:`~gearlib.bench.kernels`), and the
+workflow's jobs (:mod:`~gearlib.bench.jobs`)."""
+
+from gearlib.bench.engine import format_benchmark, run_benchmark
+from gearlib.bench.jobs import (
+    STARTUP_PHASES,
+    format_batch_benchmark,
+    format_pipeline_benchmark,
+    run_batch_benchmark,
+    run_pipeline_benchmark,
+)
+from gearlib.bench.kernels import format_kernel_benchmark, run_kernel_benchmark
+
+__all__ = ["STARTUP_PHASES", "format_batch_benchmark", "format_benchmark", "format_kernel_benchmark",
+           "format_pipeline_benchmark", "run_batch_benchmark", "run_benchmark", "run_kernel_benchmark",
+           "run_pipeline_benchmark"]
