@@ -1,4 +1,4 @@
-"""Tests of gearlib.bench's job timing (the RK4-against-scipy benchmark is run by the CLI only).
+"""Tests of gearlib.bench's job timing and kernel comparison (the RK4-against-scipy benchmark is run by the CLI only).
 
 Each job runs in a fresh interpreter; its phases must come in order and fit in its wall time,
 and a job covering more runs must spend a smaller share of its CPU time starting up (the start-up
@@ -22,3 +22,13 @@ def test_pipeline_benchmark_phases_and_bigger_jobs_amortise_start_up():
         assert sum(p["wall_s"] for p in job["phases"].values()) <= job["wall_s"]
         assert 0.0 < job["startup_fraction_cpu"] < 1.0
     assert after[0]["startup_fraction_cpu"] < min(j["startup_fraction_cpu"] for j in before)
+
+
+def test_kernel_benchmark_times_every_variant_on_the_same_steps():
+    """The figures' plumbing only (a timing ratio on a shared machine is no test): every variant is
+    timed over the same steps and its ratio is its time over the nominal kernel's."""
+    result = bench.run_kernel_benchmark(span_s=0.001, repeats=1)
+    assert result["steps"] == 20 * 8 * 9  # 1 ms at 8 x 20 kHz, 9 steps a sample
+    for name in ("actual", "ramp", "sinusoidal"):
+        assert result[f"{name}_ratio"] == result[f"{name}_cpu_s"] / result["nominal_cpu_s"] > 0
+    assert "nominal kernel's time" in bench.format_kernel_benchmark(result)

@@ -184,3 +184,26 @@ def test_dimensionless_form_needs_a_backlash():
 def test_dof_names_follow_the_channel_convention():
     assert DOF_NAMES == ("y1", "y2", "y3", "y4", "y5", "y6",
                          "theta1", "theta2", "theta3", "theta4", "theta5", "theta6")
+
+
+def test_inertial_torques_are_each_disks_inertia_times_its_lines_acceleration():
+    """-J_i dOmega/dt on the pinion line, -J_i (z1/z2) dOmega/dt on the gear line, and the drive's
+    feed-forward sum_i rho_i² J_i dOmega/dt on disk 1 (the train's inertia referred to the pinion),
+    which leaves the rigid-body mode (1, 1, 1, z1/z2, z1/z2, z1/z2) unforced."""
+    model = build_model(SYSTEM, constant_table(), 40.0, 1000.0)
+    torque = model.inertial_torques()
+    j = np.array(SYSTEM.inertia_kg_m2)
+    ratio = SYSTEM.gears.teeth_pinion / SYSTEM.gears.teeth_gear
+    rho = np.array([1.0, 1.0, 1.0, ratio, ratio, ratio])
+    expected = -rho * j
+    expected[0] += j[:3].sum() + ratio**2 * j[3:].sum()
+    np.testing.assert_allclose(torque[6:], expected, rtol=1e-12)
+    assert np.all(torque[:6] == 0.0)
+    assert abs(rho @ torque[6:]) < 1e-15 * j.sum()
+
+
+def test_the_dimensionless_form_and_an_unknown_mesh_angle_are_refused_where_they_do_not_apply():
+    with pytest.raises(ParameterError, match="mesh_angle = 'gear': allowed nominal, actual"):
+        build_model(SYSTEM, constant_table(), 40.0, 1000.0, mesh_angle="gear")
+    with pytest.raises(ParameterError, match="dimensionless form is of the constant-speed model at the nominal angle"):
+        to_dimensionless(build_model(SYSTEM, constant_table(), 40.0, 1000.0, mesh_angle="actual"))

@@ -166,10 +166,10 @@ def table(time_s, speed_rpm, name: str = "speed profile table") -> SpeedProfile:
                              f"got {t[0]:g} .. {t[-1]:g} s")
     bad = np.flatnonzero(~((n >= 0.0) & (n <= MAX_RPM)))
     if bad.size:
-        raise ParameterError(f"{name}: speed_rpm = {n[bad[0]]!r} rpm at time_s = {t[bad[0]]:g} s (row {bad[0]}) is "
+        raise ParameterError(f"{name}: speed_rpm = {float(n[bad[0]])!r} rpm at time_s = {t[bad[0]]:g} s (row {bad[0]}) is "
                              f"outside the allowed range [0, {MAX_RPM:g}] rpm")
     if n[0] <= 0.0:
-        raise ParameterError(f"{name}: speed_rpm at time_s = 0 is {n[0]!r} rpm: allowed range (0, {MAX_RPM:g}] rpm "
+        raise ParameterError(f"{name}: speed_rpm at time_s = 0 is {float(n[0])!r} rpm: allowed range (0, {MAX_RPM:g}] rpm "
                              "(the run's start speed)")
     return SpeedProfile("table", t, n, parameters={"kind": "table"}, peak_name=f"{name}: speed_rpm")
 

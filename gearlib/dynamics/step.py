@@ -124,5 +124,4 @@ def check_speed(model: Model, dt: float) -> None:
     naming the profile's key, :attr:`gearlib.dynamics.speed_profile.SpeedProfile.peak_name`)."""
     profile = model.speed_profile
     check_range(profile.peak_name, profile.max_rpm, 0.0, max_speed_rpm(model, dt), unit="rpm",
-                reason=f"the highest speed, above which a step of {dt:.4g} s passes more than one of the mesh "
-                       "tables' intervals")
+                reason=f"above it a step of {dt:.4g} s passes more than one interval of the mesh tables")
