@@ -1,6 +1,9 @@
 """The mesh at the pinion's actual angle: the angle-indexed kernel against the constant-speed one,
 against equations written independently and integrated by scipy, and its periodicity."""
 
+import os
+import subprocess
+import sys
 from functools import lru_cache
 
 import numpy as np
@@ -217,6 +220,29 @@ def test_angle_kernel_agrees_with_dop853_on_the_cracked_tables():
     x0 = model.static_state(0.9 * SYSTEM.mean_mesh_stiffness_N_per_m)  # released from a softer mesh's deflection
     default, quarter = dop853_error(model, x0), dop853_error(model, x0, 4)
     assert default < 3e-4 and quarter < default / 10
+
+
+def _short_angle_runs(k):
+    """A ramp and a sinusoid at the actual angle, 30 samples of 25 steps each: outputs and final states."""
+    out = []
+    for profile in (speed_profile.ramp(1000.0, 4000.0, 0.0005, 0.01), speed_profile.sinusoidal(1000.0, 300.0, 400.0)):
+        model = build_model(SYSTEM, k, 40.0, profile, mesh_angle="actual")
+        o, x = integrate(model, model.static_state(2.5e8), 5e-7, 25, 2, 30, ("acc_y1", "dte", "mesh_force"))
+        out.append(np.concatenate([o.ravel(), x]))
+    return np.concatenate(out)
+
+
+def test_jitted_and_pure_python_angle_kernels_agree(tmp_path):
+    """The angle-indexed kernel under a ramp and a sinusoid, compiled and as plain Python (NUMBA_DISABLE_JIT)."""
+    script = ("import sys, numpy as np\n"
+              "sys.path.insert(0, sys.argv[3])\n"
+              "from test_mesh_angle import _short_angle_runs\n"
+              "np.save(sys.argv[2], _short_angle_runs(np.load(sys.argv[1])))\n")
+    np.save(tmp_path / "k.npy", k_table(1.1e-3))
+    subprocess.run([sys.executable, "-c", script, str(tmp_path / "k.npy"), str(tmp_path / "py.npy"),
+                    os.path.dirname(__file__)], env={**os.environ, "NUMBA_DISABLE_JIT": "1"}, check=True)
+    python, jitted = np.load(tmp_path / "py.npy"), _short_angle_runs(k_table(1.1e-3))
+    np.testing.assert_allclose(jitted, python, rtol=1e-10, atol=1e-10 * np.abs(jitted).max())
 
 
 # --- the speed the step allows ---------------------------------------------------------------------

@@ -122,7 +122,7 @@ def test_ramp_mesh_frequency_follows_z1_n_over_60():
 def test_ramp_mean_mesh_force_carries_the_gear_lines_inertia_torque():
     """Over whole mesh periods of the ramp (after its start's transient) the mean mesh force exceeds the
     static T_p / r_b1 by the torque that accelerates the gear line, rho dOmega/dt (J_4 + J_5 + J_6) / r_b2
-    = 2.51 N (measured 2.52 N); before the ramp and after it, the static value."""
+    = 2.512 N (measured 2.523 N); before the ramp and after it, the static value."""
     df = ramp_run()
     t, force = df["time_s"].to_numpy(), df["mesh_force"].to_numpy()
     up = mesh_cycles(df)
@@ -134,15 +134,15 @@ def test_ramp_mean_mesh_force_carries_the_gear_lines_inertia_torque():
         inside = up[(up >= start) & (up <= end)]
         return force[(t >= inside[0]) & (t < inside[-1])].mean()
 
-    assert mean_over_cycles(0.3, 1.05) - TORQUE / RB1 == pytest.approx(inertia_force, rel=0.03)
+    assert mean_over_cycles(0.3, 1.05) - TORQUE / RB1 == pytest.approx(inertia_force, rel=0.01)
     assert mean_over_cycles(0.05, 0.1) == pytest.approx(TORQUE / RB1, abs=0.05 * inertia_force)
     assert mean_over_cycles(1.15, 1.2) == pytest.approx(TORQUE / RB1, abs=0.05 * inertia_force)
 
 
 def test_speed_fluctuation_modulates_the_mesh_force_by_the_inertia_torque():
     """n = 1000 + 100 sin(2 pi 5 t) rpm: the mesh force's component at 5 Hz, in phase with dOmega/dt,
-    is rho (J_4 + J_5 + J_6) dOmega_max / r_b2 = 8.8 N (far below the torsional modes, so quasi-static),
-    and nothing of it is in quadrature beyond the few per cent the damping gives."""
+    is rho (J_4 + J_5 + J_6) dOmega/dt_max / r_b2 = 8.768 N (5 Hz is far below the torsional modes,
+    so the response is quasi-static: measured 8.768 N, and 3e-4 N in quadrature)."""
     profile = speed_profile.sinusoidal(1000.0, 100.0, 5.0)
     df = simulate(SYSTEM, k_table(), TORQUE, profile, 0.4, FS, 0.2, channels=("mesh_force",))
     t, force = df["time_s"].to_numpy(), df["mesh_force"].to_numpy()  # 0.2 .. 0.6 s: two whole periods
@@ -151,8 +151,8 @@ def test_speed_fluctuation_modulates_the_mesh_force_by_the_inertia_torque():
     quadrature = 2 * np.mean(force * np.sin(om * t))
     expected = RHO * GEAR_LINE_INERTIA * 100.0 * RAD_S * om / RB2
     assert expected == pytest.approx(8.8, abs=0.1)
-    assert in_phase == pytest.approx(expected, rel=0.03)
-    assert abs(quadrature) < 0.05 * expected
+    assert in_phase == pytest.approx(expected, rel=1e-3)
+    assert abs(quadrature) < 1e-3 * expected
 
 
 # --- refusals, before any work ----------------------------------------------------------------------

@@ -20,11 +20,14 @@ adds the inertial torques of the profile's acceleration. Its arguments
 
     motion = (w0, samples_per_rad, gain, theta_ref, inertia)
     knots = (knot_t, knot_phi, knot_w, knot_a) or None    # a piecewise-linear speed
-    sine = (w0, dw, om) or None                          # a sinusoidal speed
+    sine = (w_mean, dw, om) or None                      # a sinusoidal speed
 
-with w0 the constant speed [rad/s] when both are None, samples_per_rad the tables' samples per
+with w0 the speed at t = 0 [rad/s] (the constant speed when both are None), samples_per_rad the tables' samples per
 radian of pinion angle [1/rad], gain the same per radian of theta2 (0 at the nominal angle),
-theta_ref = theta2s [rad] and inertia the generalised forces per unit dOmega/dt [N·m s²/rad].
+theta_ref = theta2s [rad] and inertia the generalised forces per unit dOmega/dt [N·m s²/rad]
+(the torsions only: the loops add none to the translations). Which of ``knots`` and ``sine`` is
+None is a type numba compiles for: each profile kind gets a loop of its own, free of the others'
+branches (a run-time switch between them cost ~20 % of a step).
 
 All kernels live in this one module: numba's on-disk cache of a function is not invalidated
 when an inlined helper in another file changes.
@@ -406,8 +409,8 @@ def rk4_run_angle(x, period0, n_periods, decim, dt, skip, out, kinds, dofs, p, m
                   table_steps=0):
     """:func:`rk4_run` with the mesh at a state-dependent angle and the speed profile's torques.
 
-    Each RK4 stage reads the tables at its own state's pinion angle, Phi(t) + vib (theta2 -
-    theta_ref) (:func:`_mesh_at_angle`), and adds the inertial torques ``inertia`` dOmega/dt of
+    Each RK4 stage reads the tables at its own state's pinion angle, Phi(t) + (theta2 -
+    theta_ref) at the actual angle (``gain`` > 0, :func:`_mesh_at_angle`), and adds the inertial torques ``inertia`` dOmega/dt of
     the profile at its time to the constant forces. ``table_steps`` > 0 (a constant profile only)
     evaluates the profile at each step's phase in the tables' period, as :func:`rk4_run` does.
     Arguments, recording and returns as for :func:`rk4_run`; ``motion`` as in the module docstring.

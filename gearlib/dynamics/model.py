@@ -36,7 +36,7 @@ Rigid-body rotation and vibration
 Inertial torques of a speed profile
     With J_i d²phi_i/dt² = J_i (rho_i dOmega/dt + d²theta_i/dt²), an accelerating drive puts
     the inertial torque -J_i rho_i dOmega/dt [N·m] on each disk i in these coordinates: -J_i
-    dOmega/dt on disks 1-3 and -J_i (z1/z2) dOmega/dt on disks 4-6. The speed is imposed on the
+    dOmega/dt on disks 1-3 and -J_i (z1/z2) dOmega/dt on disks 4-6 (``Model.inertial_torques``). The speed is imposed on the
     rigid-body rotation: the drive (disk 1) supplies, beside T_p, the feed-forward torque
     J_eq dOmega/dt with J_eq = sum_i rho_i² J_i (the train's inertia referred to the pinion
     shaft), the torque a speed-controlled motor with ideal feed-forward and no feedback (gains
@@ -44,7 +44,7 @@ Inertial torques of a speed profile
     rho_i² J_i dOmega/dt = 0, so the train follows Phi(t) exactly and every disk, the drive's
     included, vibrates freely about it as at constant speed; at constant speed the model is the
     constant-speed model. Quasi-statically the gear line's inertia torque passes through the
-    mesh: the mean mesh force is (T_e + rho (J_4 + J_5 + J_6) dOmega/dt) / r_b2 (``Model.inertial_torques``).
+    mesh: the mean mesh force is (T_e + rho (J_4 + J_5 + J_6) dOmega/dt) / r_b2.
     A load that fluctuates would drive the rigid-body mode, which needs feedback (not modelled).
 
 The pinion's angle at the mesh
@@ -74,8 +74,7 @@ import scipy.linalg
 from gearlib.physics.geometry import tooth_profile
 from gearlib.core.parameters import GearPair, ParameterError, System, check_integer, load_torque_Nm
 from gearlib.dynamics import _kernels
-from gearlib.dynamics import speed_profile as profiles
-from gearlib.dynamics.speed_profile import SpeedProfile
+from gearlib.dynamics.speed_profile import SpeedProfile, as_profile
 
 N_DOF = 12
 DOF_NAMES = tuple(f"y{i}" for i in range(1, 7)) + tuple(f"theta{i}" for i in range(1, 7))
@@ -317,7 +316,7 @@ def build_model(
     """
     if mesh_angle not in MESH_ANGLES:
         raise ParameterError(f"mesh_angle = {mesh_angle!r}: allowed {', '.join(MESH_ANGLES)}")
-    profile = speed_rpm if isinstance(speed_rpm, SpeedProfile) else profiles.constant(speed_rpm)
+    profile = as_profile(speed_rpm)
     revolutions = check_integer("table_revolutions", table_revolutions, 1)
     table = np.ascontiguousarray(stiffness_N_per_m, dtype=np.float64)
     error = (np.zeros_like(table) if static_error_m is None

@@ -51,7 +51,7 @@ from gearlib.core.channels import DEFAULT_CHANNELS
 from gearlib.core.parameters import ParameterError, System, check_range
 from gearlib.dynamics import _kernels
 from gearlib.dynamics.model import DOF_NAMES, GROUNDS, Model, build_model
-from gearlib.dynamics.speed_profile import SpeedProfile
+from gearlib.dynamics.speed_profile import as_profile
 from gearlib.dynamics.step import check_speed, step_for_output, table_period_steps
 from gearlib.sensors.housing import bearing_force_N, check_resonances, housing_acceleration
 from gearlib.sensors.path import SensorPath
@@ -100,11 +100,11 @@ def _channel_codes(channels) -> tuple[np.ndarray, np.ndarray]:
 def check_operating_point(input_torque_Nm, speed_rpm, duration_s, fs_hz, transient_s, step_safety):
     """Refuse an operating point or sampling out of range (`ParameterError`), before any work.
 
-    ``speed_rpm`` is a speed [rpm] or a :class:`SpeedProfile` (checked when it was made; its start speed here).
+    ``speed_rpm`` is a speed [rpm] or a :class:`gearlib.dynamics.speed_profile.SpeedProfile` (checked
+    when it was made).
     """
     check_range("input_torque_Nm", input_torque_Nm, -1e5, 1e5, unit="N·m")
-    start = speed_rpm.start_rpm if isinstance(speed_rpm, SpeedProfile) else speed_rpm
-    check_range("speed_rpm", start, 0.0, 1e5, low_open=True, unit="rpm")
+    as_profile(speed_rpm)
     check_range("duration_s", duration_s, 0.0, 1e4, low_open=True, unit="s")
     check_range("fs_hz", fs_hz, 0.0, 1e8, low_open=True, unit="Hz")
     check_range("transient_s", transient_s, 0.0, 1e4, unit="s")

@@ -61,7 +61,8 @@ class SpeedProfile:
     parameters : dict
         The profile as configured (``kind`` and its keys, in their units): for metadata.
     peak_name : str
-        The key that sets the highest speed, named when that speed is refused.
+        What the highest speed is, in the keys' names (``speed_rpm``, ``end_rpm``, ``speed_rpm +
+        amplitude_rpm``, ...): named when that speed is refused.
     """
 
     kind: str
@@ -123,10 +124,19 @@ def rad_per_s(speed_rpm):
     return 2.0 * math.pi * speed_rpm / 60.0
 
 
-def constant(speed_rpm: float, name: str = "speed_rpm") -> SpeedProfile:
+def _start_rpm(speed_rpm: float) -> float:
+    """The run's ``speed_rpm`` = n(0) [rpm], checked: in (0, :data:`MAX_RPM`]."""
+    return check_range("speed_rpm", speed_rpm, 0.0, MAX_RPM, low_open=True, unit="rpm")
+
+
+def constant(speed_rpm: float) -> SpeedProfile:
     """n(t) = ``speed_rpm`` [rpm], in (0, :data:`MAX_RPM`]."""
-    n = check_range(name, speed_rpm, 0.0, MAX_RPM, low_open=True, unit="rpm")
-    return SpeedProfile("constant", np.zeros(1), np.array([n]), parameters={"kind": "constant"}, peak_name=name)
+    return SpeedProfile("constant", np.zeros(1), np.array([_start_rpm(speed_rpm)]), parameters={"kind": "constant"})
+
+
+def as_profile(speed_rpm) -> SpeedProfile:
+    """``speed_rpm`` if it is a :class:`SpeedProfile`, else the :func:`constant` profile of that speed [rpm]."""
+    return speed_rpm if isinstance(speed_rpm, SpeedProfile) else constant(speed_rpm)
 
 
 def ramp(start_rpm: float, end_rpm: float, start_s: float, ramp_s: float, prefix: str = "") -> SpeedProfile:
@@ -134,7 +144,7 @@ def ramp(start_rpm: float, end_rpm: float, start_s: float, ramp_s: float, prefix
 
     ``prefix`` goes before the keys in messages (e.g. ``simulation.speed_profile.``).
     """
-    n0 = check_range("speed_rpm", start_rpm, 0.0, MAX_RPM, low_open=True, unit="rpm")
+    n0 = _start_rpm(start_rpm)
     n1 = check_range(f"{prefix}end_rpm", end_rpm, 0.0, MAX_RPM, unit="rpm", reason="a speed is not negative")
     t0 = check_range(f"{prefix}start_s", start_s, 0.0, _MAX_S, unit="s")
     tr = check_range(f"{prefix}ramp_s", ramp_s, 0.0, _MAX_S, low_open=True, unit="s")
@@ -146,13 +156,13 @@ def ramp(start_rpm: float, end_rpm: float, start_s: float, ramp_s: float, prefix
 
 def sinusoidal(mean_rpm: float, amplitude_rpm: float, frequency_hz: float, prefix: str = "") -> SpeedProfile:
     """n(t) = ``mean_rpm`` + ``amplitude_rpm`` sin(2 pi ``frequency_hz`` t) [rpm]; the amplitude at most the mean."""
-    n0 = check_range("speed_rpm", mean_rpm, 0.0, MAX_RPM, low_open=True, unit="rpm")
+    n0 = _start_rpm(mean_rpm)
     dn = check_range(f"{prefix}amplitude_rpm", amplitude_rpm, 0.0, n0, unit="rpm",
                      reason=f"a larger one makes the speed negative (speed_rpm = {n0:g} rpm)")
     f = check_range(f"{prefix}frequency_hz", frequency_hz, 0.0, 1e4, low_open=True, unit="Hz")
     return SpeedProfile("sinusoidal", np.zeros(1), np.array([n0]), amplitude_rpm=dn, frequency_hz=f,
                         parameters={"kind": "sinusoidal", "amplitude_rpm": dn, "frequency_hz": f},
-                        peak_name=f"{prefix}amplitude_rpm")
+                        peak_name=f"speed_rpm + {prefix}amplitude_rpm")
 
 
 def table(time_s, speed_rpm, name: str = "speed profile table") -> SpeedProfile:
@@ -171,7 +181,7 @@ def table(time_s, speed_rpm, name: str = "speed profile table") -> SpeedProfile:
     if n[0] <= 0.0:
         raise ParameterError(f"{name}: speed_rpm at time_s = 0 is {float(n[0])!r} rpm: allowed range (0, {MAX_RPM:g}] rpm "
                              "(the run's start speed)")
-    return SpeedProfile("table", t, n, parameters={"kind": "table"}, peak_name=f"{name}: speed_rpm")
+    return SpeedProfile("table", t, n, parameters={"kind": "table"}, peak_name=f"{name}: the highest speed_rpm")
 
 
 def read_table(path, name: str) -> SpeedProfile:
@@ -213,8 +223,8 @@ def from_config(section: dict[str, Any], speed_rpm: float, prefix: str = "simula
         return ramp(speed_rpm, need("end_rpm"), need("start_s"), need("ramp_s"), prefix)
     if kind == "sinusoidal":
         return sinusoidal(speed_rpm, need("amplitude_rpm"), need("frequency_hz"), prefix)
+    n0 = _start_rpm(speed_rpm)
     profile = read_table(need("file"), f"{prefix}file")
-    n0 = check_range("speed_rpm", speed_rpm, 0.0, MAX_RPM, low_open=True, unit="rpm")
     if profile.start_rpm != n0:
         raise ParameterError(f"{prefix}file starts at {profile.start_rpm:g} rpm, the run at speed_rpm = {n0:g} rpm: "
                              "speed_rpm is the profile's speed at t = 0")
