@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from gearlib.signals.adc import lsb, overrange, quantise
+from gearlib.signals.adc import clipped_quantise, lsb, quantise
 from gearlib.core.parameters import ParameterError
 
 
@@ -41,8 +41,8 @@ def test_clipping_where_asked_holds_the_rails_and_marks_those_samples():
     bits, full_scale = 8, 1.0
     step = lsb(bits, full_scale)
     x = np.array([-3.0, -1.0, 0.3, 1.0 - step, 1.0, 2.5])
-    np.testing.assert_array_equal(overrange(x, bits, full_scale), [True, False, False, False, True, True])
-    q = quantise(x, bits, full_scale, clip=True)
+    q, clipped = clipped_quantise(x, bits, full_scale)
+    np.testing.assert_array_equal(clipped, [True, False, False, False, True, True])
     np.testing.assert_allclose(q, [-1.0, -1.0, round(0.3 / step) * step, 1.0 - step, 1.0 - step, 1.0 - step])
-    inside = ~overrange(x, bits, full_scale)
+    inside = ~clipped
     np.testing.assert_array_equal(q[inside], quantise(x[inside], bits, full_scale))  # the rest as without clipping

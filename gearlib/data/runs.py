@@ -23,7 +23,7 @@ from gearlib.core.parameters import ParameterError
 from gearlib.data.schema import WINDOW_UNITS, feature_units, record_units, window_write_options
 from gearlib.dynamics.record import full_record
 from gearlib.physics.faults import FAULT_CLASSES, HEALTHY, PITCH_CRACK, FaultCase, run_fault
-from gearlib.signals.adc import overrange, quantise
+from gearlib.signals.adc import clipped_quantise, quantise
 from gearlib.signals.features import (BASELINE_FEATURE_NAMES, FEATURE_NAMES, baseline_reference, baseline_window,
                                       compute_features)
 from gearlib.signals.noise import add_sensor_noise, noise_model
@@ -141,11 +141,10 @@ def _noisy_record(signals: pd.DataFrame, run: dict[str, Any], config: dict[str, 
                 clean = signals[channel].to_numpy(dtype=float)[:stop]
                 record = add_sensor_noise(clean, config["seed"], run, channel, level, noise, span=span)
                 clipped = np.zeros(record.size, dtype=bool)
-                if channel in adc:
-                    clip = sensor.adc.overrange == "clip"
-                    if clip:
-                        clipped = overrange(record, sensor.adc.bits, adc[channel])
-                    record = quantise(record, sensor.adc.bits, adc[channel], channel, clip)
+                if channel in adc and sensor.adc.overrange == "clip":
+                    record, clipped = clipped_quantise(record, sensor.adc.bits, adc[channel])
+                elif channel in adc:
+                    record = quantise(record, sensor.adc.bits, adc[channel], channel)
                 # Features are computed from the stored precision, so users recomputing them from
                 # windows.parquet get the same numbers.
                 yield level.label, channel, record.astype(dtype), clipped

@@ -10,8 +10,8 @@ By default clipping is an error, not a count: a clipped sample is a hard nonline
 harmonics and impulses into the window, which the condition indicators (kurtosis, FM4, NA4)
 read as damage, and a simulated dataset can choose its range. Where a fault's impacts go beyond
 any range that still resolves the healthy signal (a missing tooth's strike against a range set
-by the healthy and cracked runs), ``clip=True`` holds the samples at the rails, as a converter
-does, and the caller counts them (:func:`overrange`), so the clipping is published, not hidden.
+by the healthy and cracked runs), :func:`clipped_quantise` holds the samples at the rails, as a
+converter does, and says which it held, so the caller can publish the clipping, not hide it.
 """
 
 from __future__ import annotations
@@ -28,15 +28,15 @@ def lsb(bits: int, full_scale: float) -> float:
     return 2.0 * r / 2.0**b
 
 
-def overrange(x, bits: int, full_scale: float) -> np.ndarray:
-    """Where the samples ``x`` lie beyond the levels of a ``bits``-bit converter of span +-``full_scale``
-    (boolean, one per sample): those :func:`quantise` refuses or clips."""
+def _codes(x, bits: int, full_scale: float):
+    """``x`` [unit of the channel] as the nearest integers k of x / LSB, the step LSB, and where k lies
+    beyond the converter's levels [-2^(b-1), 2^(b-1) - 1]."""
     step = lsb(bits, full_scale)
     codes = np.round(np.asarray(x, dtype=float) / step)
-    return (codes < -(2.0 ** (bits - 1))) | (codes > 2.0 ** (bits - 1) - 1)
+    return codes, step, (codes < -(2.0 ** (bits - 1))) | (codes > 2.0 ** (bits - 1) - 1)
 
 
-def quantise(x, bits: int, full_scale: float, name: str = "signal", clip: bool = False) -> np.ndarray:
+def quantise(x, bits: int, full_scale: float, name: str = "signal") -> np.ndarray:
     """``x`` rounded to the levels of a ``bits``-bit converter of span [-full_scale, full_scale].
 
     Parameters
@@ -49,8 +49,6 @@ def quantise(x, bits: int, full_scale: float, name: str = "signal", clip: bool =
         Range R of the input span [unit of the channel], > 0.
     name : str
         The channel, for the error message.
-    clip : bool
-        Hold a sample beyond the span at the nearest level (module doc: when), instead of refusing it.
 
     Returns
     -------
@@ -60,16 +58,29 @@ def quantise(x, bits: int, full_scale: float, name: str = "signal", clip: bool =
     Raises
     ------
     ParameterError
-        If any sample lies outside the converter's span and ``clip`` is false (module doc: why).
+        If any sample lies outside the converter's span (module doc: why; :func:`clipped_quantise` clips).
     """
-    step = lsb(bits, full_scale)
-    arr = np.asarray(x, dtype=float)
-    codes = np.round(arr / step)
-    low, high = -(2.0 ** (bits - 1)), 2.0 ** (bits - 1) - 1
-    clipped = int(np.count_nonzero((codes < low) | (codes > high)))
-    if clipped and not clip:
+    codes, step, outside = _codes(x, bits, full_scale)
+    clipped = int(np.count_nonzero(outside))
+    if clipped:
+        arr = np.asarray(x, dtype=float)
         raise ParameterError(
             f"{name}: {clipped} of {arr.size} samples (peak {np.max(np.abs(arr)):.6g}) lie outside the ADC "
             f"range +-{full_scale:g}; allowed: |x| <= {full_scale:g} (raise sensor.adc.range.{name}, or "
             "set sensor.adc.overrange: clip)")
-    return np.clip(codes, low, high) * step
+    return codes * step
+
+
+def clipped_quantise(x, bits: int, full_scale: float) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`quantise` with a sample beyond the span held at the nearest level (module doc: when), as a
+    converter does.
+
+    Returns
+    -------
+    values : ndarray
+        The quantised samples (float64).
+    clipped : ndarray of bool
+        Where a sample was held at a rail.
+    """
+    codes, step, outside = _codes(x, bits, full_scale)
+    return np.clip(codes, -(2.0 ** (bits - 1)), 2.0 ** (bits - 1) - 1) * step, outside
