@@ -20,7 +20,7 @@ from gearlib.core.io import package_versions
 from gearlib.core.templates import render
 from gearlib.data.runs import labels
 from gearlib.data.schema import KEY_DESCRIPTIONS, KEY_UNITS, RECORD_DESCRIPTIONS, run_units
-from gearlib.physics.faults import PITCH_CRACK, fault_cases
+from gearlib.physics.faults import fault_cases, run_fault
 from gearlib.physics.stiffness_table import crack_model_name
 from gearlib.signals.noise import describe_noise, noise_model
 from gearlib.signals.features import BASELINE_FEATURE_DESCRIPTIONS, BASELINE_FEATURE_UNITS, FEATURE_NAMES, FEATURE_UNITS
@@ -66,7 +66,8 @@ def dataset_card(features: pd.DataFrame, windows: pd.DataFrame, runs: pd.DataFra
     g = config["gear_pair"]
     channels = list(dict.fromkeys(features["channel"]))
     cases = fault_cases(config)
-    units = {(PITCH_CRACK, float(q)): "mm" for q in grid["crack_depth_mm"]} | {(c.fault, c.severity): c.unit for c in cases}
+    units = {(f["fault"], f["severity"]): f["severity_unit"]
+             for f in [*(run_fault(float(q)) for q in grid["crack_depth_mm"]), *(run_fault(0.0, c) for c in cases)]}
     label_rows = [(index, name, fault, f"{severity:g}", units.get((fault, severity)) or "—")
                   for (fault, severity), (index, name) in labels(grid["crack_depth_mm"], cases).items()]
     by_type = {c.fault: [d for d in cases if d.fault == c.fault] for c in cases}
