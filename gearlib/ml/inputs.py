@@ -24,7 +24,7 @@ from scipy.signal import resample
 
 from gearlib.core.noise_levels import clean_first
 from gearlib.core.parameters import ParameterError
-from gearlib.physics.faults import HEALTHY, PITCH_CRACK
+from gearlib.physics.faults import HEALTHY, PITCH_CRACK, run_fault
 from gearlib.signals.spectrum import order_spectrum
 
 KEYS = ("noise_level", "run_id", "window_id")
@@ -95,9 +95,9 @@ def fault_columns(table: pd.DataFrame) -> pd.DataFrame:
     crack of severity q [mm]."""
     if "fault" in table.columns:
         return table[list(FAULT_COLUMNS)]
-    q = table["crack_depth_mm"].to_numpy(float)
-    return pd.DataFrame({"fault": np.where(q > 0, PITCH_CRACK, HEALTHY), "severity": q,
-                         "severity_unit": np.where(q > 0, "mm", "")}, index=table.index)
+    depth = table["crack_depth_mm"].astype(float)
+    of_depth = {q: run_fault(q) for q in pd.unique(depth)}  # the rule a run's metadata carries
+    return pd.DataFrame({c: depth.map(lambda q: of_depth[q][c]) for c in FAULT_COLUMNS}, index=table.index)
 
 
 def pitch_crack_rows(table: pd.DataFrame) -> pd.DataFrame:
