@@ -50,11 +50,7 @@ use rule simulate as simulate_fault with:
         features=per_crack_depth("data/features/{variant}/fault~{case}/{point}/specimen_{specimen}.parquet"),
         windows=per_crack_depth("data/features/{variant}/fault~{case}/{point}/specimen_{specimen}_windows.parquet"),
         records=per_crack_depth("data/features/{variant}/fault~{case}/{point}/specimen_{specimen}_records.parquet"),
-    params:
-        runs=crack_depth_runs(),
-        simulation=lambda wildcards: simulation_config(VARIANT_CONFIGS[wildcards.variant]),
-        features=lambda wildcards: features_config(VARIANT_CONFIGS[wildcards.variant]),
-        baseline=lambda wildcards: VARIANT_CONFIGS[wildcards.variant]["baseline"],
+    params:  # laid over the simulate rule's (Snakemake merges params; input and output are replaced whole)
         crack_depth_mm=0.0,
         fault=lambda wildcards: FAULT_CASES[wildcards.case].to_dict(),
     log:
