@@ -292,6 +292,25 @@ benchmark:
       one_class: [mahalanobis]     # Assumption, for cost: the crack benchmark's one-class models other than
       one_class_channel_sets: [all]  # mahalanobis and the dte channel set are left to opt in
       supervised: [linear]         # trained on every fault against healthy (no spectra or raw windows here)
+  speed_shift:                     # the cross-speed protocol (gearlib.ml.speed_shift), run where the dataset has
+                                   # speed-profile rows (profile other than constant): train at constant speed, test
+                                   # under a varying speed and the reverse, a specimen held out in each fold
+    directions: [constant_to_profile, profile_to_constant]
+    feature_groups:                # the detectors' indicators and the classifiers' inputs of each feature set
+      order_tracked: [fm4, na4, nb4, m6a, m8a, er, ser]    # of the TSA (resampled from the tacho pulses)
+      time_domain: [kurtosis, rms, peak_factor, impulse_factor, skewness]   # of the raw window
+    tasks: [severity, fault_type]  # the crack-depth classes; the fault type where the dataset has tooth faults
+    models: [dummy, linear, random_forest]   # Assumption (no profile data yet): the fault-type benchmark's set
+    grids:                         # in place of benchmark.grids: one setting per model, no inner search (cost)
+      classification:
+        linear: {model__C: [1.0]}
+        random_forest: {model__n_estimators: [60], model__min_samples_leaf: [1]}
+    detection:                     # benchmark.detection with these keys replaced (indicators: the feature group's)
+      one_class: [mahalanobis]     # Assumption, for cost: as benchmark.faults.detection
+      one_class_channel_sets: [all]
+      supervised: [linear]
+      folds: [leave_one_specimen_out]   # the only folds: the test specimen's runs are new in either domain
+      feature_sets: [standard]
   save_models:                     # fitted on every run (clean level, all channels), saved with skops
     tasks: [detection, severity, regression]
     models: [linear, random_forest, spectrum_linear]

@@ -3,8 +3,8 @@
 It holds the names the benchmark's tables and documents use (metrics, the primary metric per
 task, the non-deterministic time columns, the detector families, their training protocols,
 folds and feature sets), the experiments of the classifier benchmark (:class:`Experiment`,
-:class:`BenchmarkConfig`), the detection benchmark's settings (:class:`DetectionConfig`) and the
-fault-type benchmark's (:class:`FaultConfig`).
+:class:`BenchmarkConfig`), the detection benchmark's settings (:class:`DetectionConfig`), the
+fault-type benchmark's (:class:`FaultConfig`) and the cross-speed protocol's (:class:`SpeedShiftConfig`).
 Task and model names are those of :mod:`gearlib.ml.models`, which builds the models; the
 hyperparameter grids are checked against the pipelines it builds. The settings' defaults are
 ``config/config.yaml``'s ``benchmark`` section, their one place: a partial section is laid over it
@@ -21,7 +21,8 @@ from gearlib.core.parameters import ParameterError, load_config
 from gearlib.ml import pod
 from gearlib.ml.models import MODELS, ONE_CLASS, SPECTRUM_MODELS, TASKS, build_model
 from gearlib.ml.protocols import PROTOCOLS
-from gearlib.signals.features import BASELINE_FEATURE_NAMES
+from gearlib.signals.features import BASELINE_FEATURE_NAMES, FEATURE_NAMES
+from gearlib.signals.indices import TIME_DOMAIN_UNITS
 
 TIME_COLUMNS = ("fit_time_s", "predict_time_s")
 """The only non-deterministic columns of the scores table."""
@@ -104,6 +105,8 @@ class BenchmarkConfig:
     """The dataset variant the classifier experiments and saved models use (:func:`classifier_variant_of`)."""
     faults: dict
     """The ``faults`` subsection: the fault-type benchmark, validated by :class:`FaultConfig`."""
+    speed_shift: dict
+    """The ``speed_shift`` subsection: the cross-speed protocol, validated by :class:`SpeedShiftConfig`."""
 
     @classmethod
     def from_dict(cls, section: dict) -> "BenchmarkConfig":
@@ -148,6 +151,7 @@ class BenchmarkConfig:
             averaging=dict(section.pop("averaging", None) or {}),
             classifier_variant=str(section.pop("classifier_variant", "")),
             faults=dict(section.pop("faults", None) or {}),
+            speed_shift=dict(section.pop("speed_shift", None) or {}),
         )
         if section:
             raise ParameterError(f"benchmark: unknown keys {sorted(section)}")
@@ -327,3 +331,86 @@ class FaultConfig:
                                  "of every fault, which the fault-type benchmark does not compute; allowed: "
                                  f"{[m for m in SUPERVISED if m not in (*SPECTRUM_MODELS, *WINDOW_MODELS)]}")
         return cls(detection=det, detection_noise_levels=levels, grids=grids, **names)
+
+
+# ---------------------------------------------------------------------------------------------
+# The cross-speed protocol
+# ---------------------------------------------------------------------------------------------
+
+DIRECTIONS = {"constant_to_profile": ("constant", "profile"), "profile_to_constant": ("profile", "constant")}
+"""The cross-speed protocol's directions: (train domain, test domain). ``constant``: the rows of the
+constant-speed grid points; ``profile``: those of the speed-profile points, every profile pooled."""
+FEATURE_GROUPS = {
+    "time_domain": tuple(TIME_DOMAIN_UNITS),
+    "order_tracked": tuple(n for n in FEATURE_NAMES if n not in TIME_DOMAIN_UNITS),
+}
+"""The features each feature group may hold (:data:`gearlib.signals.features.FEATURE_NAMES` split as
+:func:`gearlib.signals.features.analyse_average` computes them): ``time_domain`` the statistics of the
+raw window (:mod:`gearlib.signals.indices`), ``order_tracked`` those of its time-synchronous average
+(under a varying speed resampled from the tacho pulses), its spectral lines (``mesh_amplitude``,
+``ser``) included: the feature table has no spectral feature of the raw window to make a third group of."""
+SPEED_SHIFT_TASKS = ("severity", "fault_type")
+"""The classifiers of the cross-speed protocol: the crack depth (on the healthy and pitch-crack rows)
+and the fault type (on every row, where the dataset has tooth faults)."""
+
+
+@dataclass(frozen=True)
+class SpeedShiftConfig:
+    """The ``benchmark.speed_shift`` section of the config (see ``config/config.yaml``): the cross-speed
+    protocol of :mod:`gearlib.ml.speed_shift`."""
+
+    directions: tuple[str, ...]
+    """Of :data:`DIRECTIONS`."""
+    feature_groups: dict[str, tuple[str, ...]]
+    """Feature group (of :data:`FEATURE_GROUPS`) -> its features: the detectors' indicators and the
+    classifiers' inputs."""
+    tasks: tuple[str, ...]
+    """Of :data:`SPEED_SHIFT_TASKS`."""
+    models: tuple[str, ...]
+    """Classifiers (of :data:`FAULT_MODELS`: the indicator table, no order spectra)."""
+    grids: dict
+    """Their hyperparameter grids, in place of ``benchmark.grids``."""
+    detection: DetectionConfig
+    """``benchmark.detection`` with the section's ``detection`` keys laid over it."""
+
+    @classmethod
+    def from_dict(cls, section: dict | None, detection: dict | None,
+                  feature_names: Sequence[str]) -> "SpeedShiftConfig":
+        """Validate the section; the keys it omits are those of the default configuration's
+        ``benchmark.speed_shift`` (:func:`default_section`), and its ``detection`` keys replace those of
+        ``detection`` (the ``benchmark.detection`` section)."""
+        section = dict(section or {})
+        known = {f for f in cls.__dataclass_fields__}
+        bad = sorted(set(section) - known)
+        if bad:
+            raise ParameterError(f"benchmark.speed_shift: unknown keys {bad}; allowed {sorted(known)}")
+        section = {**default_section()["speed_shift"], **section}
+        names = {k: tuple(section[k]) for k in ("directions", "tasks", "models")}
+        for key, allowed in (("directions", tuple(DIRECTIONS)), ("tasks", SPEED_SHIFT_TASKS),
+                             ("models", FAULT_MODELS)):
+            if not names[key]:
+                raise ParameterError(f"benchmark.speed_shift.{key}: at least one is needed, of {allowed}")
+            _check_names(f"speed_shift.{key}", names[key], allowed)
+        groups = dict(section["feature_groups"] or {})
+        _check_names("speed_shift.feature_groups", tuple(groups), tuple(FEATURE_GROUPS))
+        if not groups:
+            raise ParameterError(f"benchmark.speed_shift.feature_groups: at least one is needed, of "
+                                 f"{tuple(FEATURE_GROUPS)}")
+        for group, features in groups.items():
+            allowed = FEATURE_GROUPS[group]  # the table's are checked when it is read
+            if not features:
+                raise ParameterError(f"benchmark.speed_shift.feature_groups.{group}: at least one feature is "
+                                     f"needed, of {allowed}")
+            _check_names(f"speed_shift.feature_groups.{group}", tuple(features), allowed)
+        grids = dict(section["grids"] or {})
+        _check_grids(grids, "speed_shift.grids")
+        try:
+            det = DetectionConfig.from_dict({**(detection or {}), **(section["detection"] or {})}, feature_names)
+        except ParameterError as err:
+            raise ParameterError(f"benchmark.speed_shift.detection (laid over benchmark.detection): {err}") from None
+        raw = [m for m in det.supervised if m in (*SPECTRUM_MODELS, *WINDOW_MODELS)]
+        if raw:
+            raise ParameterError(f"benchmark.speed_shift.detection.supervised: {raw} need the order spectra or raw "
+                                 "windows, which the cross-speed protocol does not compute; allowed: "
+                                 f"{[m for m in SUPERVISED if m not in (*SPECTRUM_MODELS, *WINDOW_MODELS)]}")
+        return cls(feature_groups={g: tuple(f) for g, f in groups.items()}, grids=grids, detection=det, **names)

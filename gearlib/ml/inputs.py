@@ -11,6 +11,10 @@ order z1, its sidebands z1 ± k) in every row.
 Every row carries its fault (:data:`FAULT_COLUMNS`): a table of the pitch crack only, made before
 the dataset had tooth faults, gets them from its crack depth (:func:`fault_columns`), and
 :func:`pitch_crack_rows` selects the healthy and pitch-crack rows the crack-depth benchmark runs on.
+Every row carries its speed profile too (:data:`PROFILE_COLUMN`): ``constant`` at the constant-speed
+grid points, else the name of a speed-profile point; :func:`constant_rows` selects the former (all
+rows of a table made before the profiles), what the benchmark runs on but the cross-speed protocol
+(:mod:`gearlib.ml.speed_shift`).
 """
 
 from __future__ import annotations
@@ -34,6 +38,10 @@ FAULT_COLUMNS = ("fault", "severity", "severity_unit")
 (0 healthy; the crack depth q [mm] of the pitch crack) and that unit."""
 PITCH_CRACK_FAULTS = (HEALTHY, PITCH_CRACK)
 """The faults of the crack-depth benchmark (and of every table made before the tooth faults)."""
+PROFILE_COLUMN = "profile"
+"""The column naming a row's speed profile: :data:`CONSTANT` or a profile point's name."""
+CONSTANT = "constant"
+"""The profile of the constant-speed grid points (and of every row of a table without :data:`PROFILE_COLUMN`)."""
 #: Operating-condition columns appended to the feature matrix for the baseline step, which drops them.
 CONDITION_COLUMNS = ("speed_rpm", "input_torque_Nm")
 
@@ -106,6 +114,14 @@ def pitch_crack_rows(table: pd.DataFrame) -> pd.DataFrame:
     if "fault" not in table.columns:
         return table
     return table[table["fault"].isin(PITCH_CRACK_FAULTS).to_numpy()]
+
+
+def constant_rows(table: pd.DataFrame) -> pd.DataFrame:
+    """The constant-speed rows of a dataset table (all of a table without a ``profile`` column), in
+    their order: what every benchmark but the cross-speed protocol runs on."""
+    if PROFILE_COLUMN not in table.columns:
+        return table
+    return table[(table[PROFILE_COLUMN] == CONSTANT).to_numpy()]
 
 
 def other_faults(table: pd.DataFrame) -> list[str]:

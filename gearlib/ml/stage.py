@@ -7,9 +7,12 @@ models), pivots each variant's tables (:mod:`gearlib.ml.inputs`), runs the detec
 on ``benchmark.classifier_variant``, and writes the tables, ``summary.md``
 (:mod:`gearlib.ml.summary`, :mod:`gearlib.ml.findings`) and the saved models
 (:mod:`gearlib.ml.persistence`). All of it runs on the dataset's healthy and pitch-crack rows
-(:func:`gearlib.ml.inputs.pitch_crack_rows`), so its outputs are those of the same dataset without
-its tooth faults; a dataset with tooth faults adds the fault-type benchmark on every row
-(:mod:`gearlib.ml.fault_types`, :mod:`gearlib.ml.fault_findings`).
+(:func:`gearlib.ml.inputs.pitch_crack_rows`) of its constant-speed grid points
+(:func:`gearlib.ml.inputs.constant_rows`), so its outputs are those of the same dataset without its tooth
+faults and speed profiles; a dataset with tooth faults adds the fault-type benchmark on every
+constant-speed row (:mod:`gearlib.ml.fault_types`, :mod:`gearlib.ml.fault_findings`), one with speed-profile
+rows the cross-speed protocol (:mod:`gearlib.ml.speed_shift`, :mod:`gearlib.ml.speed_shift_findings`; its
+tables empty with the status ``no_profile_rows`` without them).
 """
 
 from __future__ import annotations
@@ -28,7 +31,8 @@ from gearlib.ml.averaging import (A90_TARGETS_MM, AVERAGING_KEYS, a90_by_revolut
 from gearlib.ml.classifiers import evaluate, plan
 from gearlib.ml.crack_models import (crack_model_band, crack_model_markdown, crack_model_transfer,
                                      cross_model_detections, transfer_pairs, variant_crack_models)
-from gearlib.ml.config import WINDOW_MODELS, BenchmarkConfig, DetectionConfig, FaultConfig, classifier_variant_of
+from gearlib.ml.config import (WINDOW_MODELS, BenchmarkConfig, DetectionConfig, FaultConfig, SpeedShiftConfig,
+                                classifier_variant_of)
 from gearlib.ml.detection import (
     DETECTOR_KEYS,
     best_detectors,
@@ -40,9 +44,12 @@ from gearlib.ml.detection import (
 from gearlib.ml.fault_findings import fault_markdown
 from gearlib.ml.fault_types import UNITS as FAULT_UNITS, detect_faults, fault_benchmark
 from gearlib.ml.findings import averaging_markdown, findings_markdown
-from gearlib.ml.inputs import other_faults, pitch_crack_rows, resampled_long_table, spectrum_long_table, wide_table
+from gearlib.ml.inputs import (constant_rows, other_faults, pitch_crack_rows, resampled_long_table, spectrum_long_table,
+                                wide_table)
 from gearlib.ml.models import SPECTRUM_MODELS
 from gearlib.ml.persistence import models_readme, train_final_models
+from gearlib.ml.speed_shift import DESCRIPTIONS as SHIFT_DESCRIPTIONS, speed_shift_benchmark
+from gearlib.ml.speed_shift_findings import speed_shift_markdown
 from gearlib.ml.summary import summarize, summary_markdown
 from gearlib.signals.features import BASELINE_FEATURE_NAMES, FEATURE_NAMES
 
@@ -99,7 +106,11 @@ def write_benchmark(features_path: str | Path, out_dir: str | Path, benchmark_co
         and ``fault_recall.parquet`` (the fault-type classifiers), ``fault_severity.parquet`` (the
         severity regression per fault type), ``fault_detection_metrics.parquet``,
         ``fault_detection_recall.parquet`` and ``fault_pod.parquet`` (detection per fault type); a
-        column whose unit is each row's ``severity_unit`` has the unit ``{severity_unit}``.
+        column whose unit is each row's ``severity_unit`` has the unit ``{severity_unit}``; those of the
+        cross-speed protocol (:mod:`gearlib.ml.speed_shift`, on ``benchmark.classifier_variant``; empty
+        with their columns, the metadata's ``speed_shift_status`` ``no_profile_rows``, for a dataset
+        without speed-profile rows): ``speed_shift_detection.parquet``,
+        ``speed_shift_classifiers.parquet`` and ``speed_shift_headline.parquet``.
     benchmark_config : dict
         The ``benchmark`` section of the config.
     windows_path : str or Path, optional
@@ -123,6 +134,7 @@ def write_benchmark(features_path: str | Path, out_dir: str | Path, benchmark_co
         feature_names = FEATURE_NAMES
     det_cfg = DetectionConfig.from_dict(cfg.detection, feature_names)
     fault_cfg = FaultConfig.from_dict(cfg.faults, cfg.detection, feature_names)
+    shift_cfg = SpeedShiftConfig.from_dict(cfg.speed_shift, cfg.detection, feature_names)
 
     def note(msg: str, since: float) -> float:
         if log is not None:
@@ -137,9 +149,10 @@ def write_benchmark(features_path: str | Path, out_dir: str | Path, benchmark_co
     models, families = dataset_crack_models(features_path)
     pairs = [(a, b) for a, b in transfer_pairs(models, families) if a in variants and b in variants]
     windows_sha, detections, inputs, transfer_tables = None, [], {}, {}
-    fault_detections, fault_features = [], None
+    fault_detections, fault_features, shift_rows = [], None, None
     for variant in variants:
-        every = long[long["variant"] == variant]
+        of_variant = long[long["variant"] == variant]
+        every = constant_rows(of_variant)
         sub = pitch_crack_rows(every)
         # the baseline-relative columns of a variant built with baselines (null in one without)
         extra = [n for n in BASELINE_FEATURE_NAMES if n in sub.columns and sub[n].notna().all()]
@@ -163,9 +176,9 @@ def write_benchmark(features_path: str | Path, out_dir: str | Path, benchmark_co
                 raise ParameterError("benchmark: a spectrum or raw-window model is configured but no windows file "
                                      "was given")
             windows_sha = windows_sha or sha256(windows_path)
-            windows = pitch_crack_rows(pd.read_parquet(
+            windows = pitch_crack_rows(constant_rows(pd.read_parquet(
                 windows_path, filters=[("variant", "==", variant),
-                                       ("noise_level", "in", clean_first({*spectrum_levels, *raw_levels}))]))
+                                       ("noise_level", "in", clean_first({*spectrum_levels, *raw_levels}))])))
             if spectrum_levels:
                 spectra = wide_table(spectrum_long_table(windows[windows["noise_level"].isin(spectrum_levels)],
                                                          cfg.spectrum_orders),
@@ -180,6 +193,7 @@ def write_benchmark(features_path: str | Path, out_dir: str | Path, benchmark_co
         t = note(f"{variant}: detection", t)
         if classifiers:
             inputs = {"features": features, "spectra": spectra}
+            shift_rows = of_variant
         if any(variant in pair for pair in pairs):
             transfer_tables[variant] = {"features": det_features, "spectra": spectra}
         if other_faults(every):  # the fault-type benchmark, on every row
@@ -210,8 +224,8 @@ def write_benchmark(features_path: str | Path, out_dir: str | Path, benchmark_co
     if records_path is not None:
         avg_cfg = averaging_config(cfg.detection, cfg.averaging, feature_names)
         z1 = read_metadata(records_path)["config"]["gear_pair"]["teeth_pinion"]
-        averaged = pd.concat([evaluate_averaging(pitch_crack_rows(pd.read_parquet(records_path,
-                                                                                  filters=[("variant", "==", v)])),
+        averaged = pd.concat([evaluate_averaging(pitch_crack_rows(constant_rows(pd.read_parquet(
+                                                     records_path, filters=[("variant", "==", v)]))),
                                                  avg_cfg, cfg, feature_names, v, z1, n_jobs=n_jobs, log=log)
                               for v in variants], ignore_index=True)
         avg_metrics = averaging_metrics(averaged, avg_cfg.false_alarm_rates)
@@ -230,6 +244,9 @@ def write_benchmark(features_path: str | Path, out_dir: str | Path, benchmark_co
     faults = fault_benchmark(cfg, fault_cfg, fault_detections, fault_features, classifier_variant, n_jobs, log)
     t = note(f"fault types: {len(faults['fault_detection_metrics'])} detector x fault rows, "
              f"{len(faults['fault_scores'])} classifier score rows", t)
+    shift, shift_status = speed_shift_benchmark(cfg, shift_cfg, shift_rows, classifier_variant, n_jobs, log)
+    t = note(f"speed shift ({shift_status}): {len(shift['speed_shift_detection'])} detector rows, "
+             f"{len(shift['speed_shift_classifiers'])} classifier rows", t)
     out_dir = Path(out_dir)
     provenance = {"dataset_sha256": dataset_sha, "windows_sha256": windows_sha, "benchmark_config": benchmark_config}
     depth_units = {"crack_depth_mm": "mm", "speed_rpm": "rpm", "input_torque_Nm": "N m"}
@@ -270,10 +287,15 @@ def write_benchmark(features_path: str | Path, out_dir: str | Path, benchmark_co
         })
     for name, frame in faults.items():
         paths[name] = write_parquet(frame, out_dir / f"{name}.parquet", provenance, units=FAULT_UNITS.get(name))
+    for name, frame in shift.items():
+        paths[name] = write_parquet(frame, out_dir / f"{name}.parquet",
+                                    {**provenance, "speed_shift_status": shift_status,
+                                     "descriptions": {c: d for c, d in SHIFT_DESCRIPTIONS.items() if c in frame}})
     with atomic_path(out_dir / "summary.md") as tmp:
         tmp.write_text(summary_markdown(summary, dataset_sha, findings_markdown(det_metrics, pods, det_cfg),
                                         classifier_variant, averaging_section if averaged is not None else "",
-                                        crack_section, fault_markdown(faults, fault_cfg)))
+                                        crack_section, fault_markdown(faults, fault_cfg),
+                                        speed_shift_markdown(shift, shift_status, shift_cfg)))
     paths["summary_md"] = out_dir / "summary.md"
     saved = train_final_models(cfg, features, spectra, out_dir / "models", dataset_sha, windows_sha, n_jobs=n_jobs)
     (out_dir / "models" / "README.md").write_text(models_readme())

@@ -82,14 +82,16 @@ def _primary(df: pd.DataFrame) -> pd.DataFrame:
 
 def summary_markdown(summary: pd.DataFrame, dataset_sha256: str, detection_section: str = "",
                      variant: str = "", averaging_section: str = "", crack_model_section: str = "",
-                     fault_section: str = "") -> str:
+                     fault_section: str = "", speed_shift_section: str = "") -> str:
     """The summary as Markdown: the detection capability (``detection_section``, from
     :func:`gearlib.ml.findings.detection_markdown`) and detection against the revolutions averaged
     (``averaging_section``, :func:`gearlib.ml.findings.averaging_markdown`) and the crack-model band
     (``crack_model_section``, :func:`gearlib.ml.crack_models.crack_model_markdown`) first, then the
     classifiers' main table (on dataset variant ``variant``), noise, channels, hardest protocol and
-    the leak note, and last the fault-type benchmark (``fault_section``,
-    :func:`gearlib.ml.fault_findings.fault_markdown`; empty for a dataset of the pitch crack only)."""
+    the leak note, then the cross-speed protocol (``speed_shift_section``,
+    :func:`gearlib.ml.speed_shift_findings.speed_shift_markdown`), and last the fault-type benchmark
+    (``fault_section``, :func:`gearlib.ml.fault_findings.fault_markdown`; empty for a dataset of the pitch
+    crack only)."""
     clean_level = cleanest(summary["noise_level"])
     same = summary["noise_level"] == summary["train_noise_level"]
     main = _primary(summary[same & (summary["noise_level"] == clean_level) & (summary["channel_set"] == "all")
@@ -107,6 +109,7 @@ def summary_markdown(summary: pd.DataFrame, dataset_sha256: str, detection_secti
     return render(
         "summary.md.j2", dataset_sha256=dataset_sha256, detection_section=detection_section, variant=variant,
         averaging_section=averaging_section, crack_model_section=crack_model_section, fault_section=fault_section,
+        speed_shift_section=speed_shift_section,
         clean_level=clean_level,
         main=_table(main, ["task", "model"], "protocol") if len(main) else None,
         hardest=hardest if len(hard) else None,

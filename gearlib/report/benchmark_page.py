@@ -4,7 +4,8 @@ benchmark, their tables and prose.
 The page leads with what people would rather look at: the probability-of-detection figure, then
 the a90 table; then how the detectors are built and scored, the best of them in detail (ROC
 curves, detection rate per depth), a90 against the revolutions averaged, and the classifiers (scores, noise robustness, confusion
-matrices, leakage); last, for a dataset with tooth faults, the fault-type benchmark (:func:`fault_section`).
+matrices, leakage); then the cross-speed protocol (:func:`speed_shift_section`); last, for a dataset with
+tooth faults, the fault-type benchmark (:func:`fault_section`).
 :func:`benchmark_report` builds the page from the benchmark's tables; :func:`write_benchmark_report` from
 its Parquet files.
 """
@@ -22,6 +23,8 @@ from gearlib.ml import averaging, detection, findings
 from gearlib.ml.config import PRIMARY_METRIC, TIME_COLUMNS
 from gearlib.ml.fault_findings import (LOSO, best_model, classifier_table, confusion_counts, detection_verdicts,
                                        noise_table, severity_table)
+from gearlib.ml.speed_shift import COLUMNS as SPEED_SHIFT_COLUMNS
+from gearlib.ml.speed_shift_findings import headline_cells, headline_sentences
 from gearlib.report.figures.benchmark import (a90_revolutions_figure, confusion_figure, leakage_figure, message_figure,
                                               noise_figure, pod_figure, roc_figure, scores_figure)
 from gearlib.report.html import HtmlReport, plain_text
@@ -40,6 +43,10 @@ FAULT_TABLES = ("fault_detection", "fault_classifiers", "fault_detection_metrics
 #: The fault-type benchmark's tables the page reads (``<name>.parquet``, :mod:`gearlib.ml.fault_types`).
 FAULT_INPUTS = ("fault_scores", "fault_confusion", "fault_recall", "fault_severity", "fault_detection_metrics",
                 "fault_pod")
+#: The cross-speed protocol's tables the page reads (``<name>.parquet``, :mod:`gearlib.ml.speed_shift`), and its
+#: tables (the headline for a dataset with speed-profile rows).
+SPEED_SHIFT_INPUTS = tuple(SPEED_SHIFT_COLUMNS)
+SPEED_SHIFT_TABLES = ("speed_shift_headline", "speed_shift_detection")
 
 
 def _clean_rows(scores: pd.DataFrame, channel_set: str | None = "all") -> pd.DataFrame:
@@ -257,6 +264,30 @@ def fault_section(rep: HtmlReport, faults: Mapping[str, pd.DataFrame]) -> None:
                   "false-alarm rate (fault_detection_metrics.parquet)", collapsed=True)
 
 
+def speed_shift_section(rep: HtmlReport, tables: Mapping[str, pd.DataFrame]) -> None:
+    """The cross-speed protocol's part of the page (the tables of :data:`SPEED_SHIFT_INPUTS`,
+    `gearlib.ml.speed_shift`): the headline per direction and feature group, and every detector's figures."""
+    rep.heading("Cross-speed protocol")
+    headline = tables["speed_shift_headline"]
+    if not len(tables["speed_shift_detection"]):
+        rep.paragraph("This dataset has no speed-profile rows: the cross-speed protocol did not run.")
+        return
+    rep.paragraph("Trained on the constant-speed rows and tested on the speed-profile rows, and the reverse, one "
+                  "specimen held out per fold (its rows of both domains tested, so the in-domain and cross-domain "
+                  "figures come from the same fit). Thresholds are set on healthy windows of the train domain; the "
+                  "false-alarm rate met across domains shows the shift. The best detector and classifier are chosen "
+                  "by their in-domain balanced accuracy.")
+    rep.table("speed_shift_headline", headline_cells(headline),
+              "Per direction and feature group: the best detector at the smallest target false-alarm rate, the "
+              "reference and the best classifier per task, balanced accuracy and false-alarm rate in and across "
+              "domains.")
+    for sentence in headline_sentences(headline):
+        rep.paragraph(plain_text(sentence.lstrip("- ")))
+    rep.table("speed_shift_detection", tables["speed_shift_detection"],
+              "Every detector per feature group, train domain, test domain (and profile) and target false-alarm "
+              "rate (speed_shift_detection.parquet)", collapsed=True)
+
+
 def benchmark_report(
     scores: pd.DataFrame,
     summary: pd.DataFrame,
@@ -266,6 +297,7 @@ def benchmark_report(
     leaky_protocol: str = "random_window",
     noisy_protocol: str = "train_clean_test_noisy",
     faults: Mapping[str, pd.DataFrame] | None = None,
+    speed_shift: Mapping[str, pd.DataFrame] | None = None,
 ) -> HtmlReport:
     """The detection and classifier benchmark.
 
@@ -288,6 +320,8 @@ def benchmark_report(
         Trained at the cleanest level, tested at every level.
     faults : mapping of str to DataFrame, optional
         The tables of :data:`FAULT_INPUTS` (:func:`fault_section`).
+    speed_shift : mapping of str to DataFrame, optional
+        The tables of :data:`SPEED_SHIFT_INPUTS` (:func:`speed_shift_section`).
     """
     metrics = {t: PRIMARY_METRIC[t] for t in PRIMARY_METRIC if t in set(scores["task"])}
     clean = _clean_rows(scores)
@@ -351,6 +385,8 @@ def benchmark_report(
                f"{main_protocol} (runs kept together); mean and standard deviation over folds.")
     rep.table("leakage", leakage_table(clean, metrics, leaky_protocol, main_protocol),
               "Mean score per task and model under each split, and the difference.")
+    if speed_shift is not None:
+        speed_shift_section(rep, speed_shift)
     if faults is not None:
         fault_section(rep, faults)
     return rep
@@ -359,15 +395,19 @@ def benchmark_report(
 def write_benchmark_report(html_path: str | Path, scores_path: str | Path, summary_path: str | Path,
                            confusion_path: str | Path, detection_paths: Mapping[str, str | Path],
                            figure_dir: str | Path | None = None,
-                           fault_paths: Mapping[str, str | Path] | None = None) -> Path:
+                           fault_paths: Mapping[str, str | Path] | None = None,
+                           speed_shift_paths: Mapping[str, str | Path] | None = None) -> Path:
     """Build ``reports/benchmark.html`` from the benchmark's Parquet outputs.
 
     ``detection_paths`` maps ``detections``, ``metrics``, ``pods``, ``curves`` and optionally
     ``averaging_a90``, ``crack_models`` and ``crack_model_transfer`` to the detection tables,
-    ``fault_paths`` each name of :data:`FAULT_INPUTS` to its table (see :func:`benchmark_report`).
+    ``fault_paths`` each name of :data:`FAULT_INPUTS` to its table, ``speed_shift_paths`` each of
+    :data:`SPEED_SHIFT_INPUTS` (see :func:`benchmark_report`).
     """
     rep = benchmark_report(pd.read_parquet(scores_path), pd.read_parquet(summary_path),
                            pd.read_parquet(confusion_path),
                            {k: pd.read_parquet(v) for k, v in detection_paths.items()},
-                           faults={k: pd.read_parquet(v) for k, v in fault_paths.items()} if fault_paths else None)
+                           faults={k: pd.read_parquet(v) for k, v in fault_paths.items()} if fault_paths else None,
+                           speed_shift=({k: pd.read_parquet(v) for k, v in speed_shift_paths.items()}
+                                        if speed_shift_paths else None))
     return rep.write(html_path, figure_dir)

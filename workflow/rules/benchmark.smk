@@ -2,7 +2,9 @@
 # scores under each protocol, confusion matrices, the summary and the saved models; detectors
 # at a fixed false-alarm rate and their probability of detection (gearlib.ml.detection, gearlib.ml.pod),
 # per window and per revolutions averaged (gearlib.ml.averaging); for a dataset with tooth faults the
-# fault-type benchmark (gearlib.ml.fault_types; its tables empty, with their columns, without them).
+# fault-type benchmark (gearlib.ml.fault_types; its tables empty, with their columns, without them); the
+# cross-speed protocol (gearlib.ml.speed_shift: trained at constant speed, tested under the speed profiles,
+# and the reverse; its tables empty with the status no_profile_rows for a dataset without profile rows).
 
 
 rule benchmark:
@@ -33,6 +35,9 @@ rule benchmark:
         fault_detection_metrics="data/benchmark/fault_detection_metrics.parquet",
         fault_detection_recall="data/benchmark/fault_detection_recall.parquet",
         fault_pod="data/benchmark/fault_pod.parquet",
+        speed_shift_detection="data/benchmark/speed_shift_detection.parquet",
+        speed_shift_classifiers="data/benchmark/speed_shift_classifiers.parquet",
+        speed_shift_headline="data/benchmark/speed_shift_headline.parquet",
     params:
         benchmark=config["benchmark"],
     threads: 2

@@ -1,7 +1,7 @@
 # Self-contained HTML reports under reports/, and their figures as PNG for Snakemake's own
 # report (snakemake --report reports/workflow-report.html), each with a caption from
 # workflow/report/<page>_<figure>.rst (report_figures in common.smk).
-from gearlib.report.benchmark_page import BENCHMARK_FIGURES, FAULT_FIGURES, FAULT_INPUTS
+from gearlib.report.benchmark_page import BENCHMARK_FIGURES, FAULT_FIGURES, FAULT_INPUTS, SPEED_SHIFT_INPUTS
 from gearlib.report.dataset_page import DATASET_FIGURES
 from gearlib.report.paper_page import PAPER_FIGURES
 
@@ -60,6 +60,7 @@ rule report_benchmark:
         crack_models="data/benchmark/crack_models.parquet",
         crack_model_transfer="data/benchmark/crack_model_transfer.parquet",
         **{name: f"data/benchmark/{name}.parquet" for name in FAULT_INPUTS},
+        **{name: f"data/benchmark/{name}.parquet" for name in SPEED_SHIFT_INPUTS},
     output:
         html="reports/benchmark.html",
         figures=report_figures("benchmark", BENCHMARK_FIGURES + FAULT_FIGURES, "Benchmark"),

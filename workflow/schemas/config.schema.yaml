@@ -483,5 +483,38 @@ properties:
             $ref: "#/$defs/detection"
             description: "detection per fault type: the benchmark.detection keys it replaces; no spectra
                           or raw windows of the tooth faults"
+      speed_shift:
+        type: object
+        additionalProperties: false
+        description: "the cross-speed protocol (gearlib.ml.speed_shift) of a dataset with speed-profile rows; names
+                      are checked again by gearlib.ml.config.SpeedShiftConfig"
+        properties:
+          directions: {type: array, minItems: 1, uniqueItems: true,
+                       items: {enum: [constant_to_profile, profile_to_constant]},
+                       description: "train domain to test domain"}
+          feature_groups:
+            type: object
+            additionalProperties: false
+            minProperties: 1
+            description: "feature group -> its features (gearlib.signals.features.FEATURE_NAMES)"
+            properties:
+              order_tracked: {type: array, minItems: 1, uniqueItems: true, items: {type: string},
+                              description: "indicators of the time-synchronous average"}
+              time_domain: {type: array, minItems: 1, uniqueItems: true, items: {type: string},
+                            description: "statistics of the raw window"}
+          tasks: {type: array, minItems: 1, uniqueItems: true, items: {enum: [severity, fault_type]},
+                  description: "the crack-depth classes and the fault type"}
+          models: {type: array, minItems: 1, uniqueItems: true,
+                   items: {enum: [dummy, linear, knn, svm_rbf, random_forest, hist_gb]},
+                   description: "classifiers (on the indicators: no spectra)"}
+          grids:
+            type: object
+            additionalProperties: false
+            description: "hyperparameter grids of the protocol's classifiers, in place of benchmark.grids"
+            properties:
+              classification: {$ref: "#/$defs/benchmark_grids"}
+          detection:
+            $ref: "#/$defs/detection"
+            description: "the benchmark.detection keys it replaces; no spectra or raw windows"
 
 required: [gear_pair, crack, disks, pinion_shaft, gear_shaft, stiffness, simulation]

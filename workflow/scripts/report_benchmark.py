@@ -5,7 +5,7 @@ from pathlib import Path
 
 sys.stderr = open(snakemake.log[0], "w", buffering=1)
 
-from gearlib.report.benchmark_page import FAULT_INPUTS, write_benchmark_report
+from gearlib.report.benchmark_page import FAULT_INPUTS, SPEED_SHIFT_INPUTS, write_benchmark_report
 
 path = write_benchmark_report(
     snakemake.output.html,
@@ -18,5 +18,6 @@ path = write_benchmark_report(
      "crack_model_transfer": snakemake.input.crack_model_transfer},
     figure_dir=Path(snakemake.output.figures[0]).parent,
     fault_paths={name: snakemake.input[name] for name in FAULT_INPUTS},
+    speed_shift_paths={name: snakemake.input[name] for name in SPEED_SHIFT_INPUTS},
 )
 print(f"wrote {path}", file=sys.stderr)
