@@ -309,8 +309,8 @@ benchmark:
       one_class: [mahalanobis]     # Assumption, for cost: as benchmark.faults.detection
       one_class_channel_sets: [all]
       supervised: [linear]
-      folds: [leave_one_specimen_out]   # the only folds: the test specimen's runs are new in either domain
-      feature_sets: [standard]
+      folds: [leave_one_specimen_out]   # the only folds allowed: the test specimen's runs, new in either domain
+      feature_sets: [standard]     # the only set allowed: the specimen-baseline features are not compared here
   save_models:                     # fitted on every run (clean level, all channels), saved with skops
     tasks: [detection, severity, regression]
     models: [linear, random_forest, spectrum_linear]

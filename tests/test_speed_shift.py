@@ -10,6 +10,8 @@ from gearlib.core.parameters import ParameterError
 from gearlib.ml import speed_shift, stage
 from gearlib.ml.config import TIME_COLUMNS, BenchmarkConfig, SpeedShiftConfig
 from gearlib.ml.speed_shift_findings import speed_shift_markdown
+from gearlib.report.benchmark_page import speed_shift_section
+from gearlib.report.html import HtmlReport
 from test_fault_types import EXISTING, FAULTS, SECTION, _write
 from test_inputs import FEATURES, synthetic
 
@@ -134,6 +136,12 @@ def test_the_headline_is_chosen_in_domain_and_reports_across(shifted):
     assert text.startswith("## Cross-speed protocol") and "constant_to_profile, time_domain features" in text
 
 
+def _page(tables) -> str:
+    rep = HtmlReport("benchmark")
+    speed_shift_section(rep, tables)
+    return rep.render()
+
+
 def test_without_profile_rows_the_tables_are_empty_with_their_status():
     long = synthetic(seed=0, **GRID)[0]
     for rows in (long, long.assign(profile="constant")):
@@ -142,6 +150,13 @@ def test_without_profile_rows_the_tables_are_empty_with_their_status():
         for name, columns in speed_shift.COLUMNS.items():
             assert list(tables[name].columns) == columns and not len(tables[name])
         assert "no speed-profile rows" in speed_shift_markdown(tables, status, shift_config())
+        assert "no speed-profile rows" in _page(tables) and 'id="table-speed_shift_headline"' not in _page(tables)
+
+
+def test_the_benchmark_page_shows_the_headline(shifted):
+    page = _page(shifted)
+    assert all(f'id="table-{name}"' in page for name in ("speed_shift_headline", "speed_shift_detection"))
+    assert "kurtosis of acc_y1 (threshold, global)" in page and "profile_to_constant" in page
 
 
 @pytest.mark.parametrize("section, message", [
@@ -154,6 +169,7 @@ def test_without_profile_rows_the_tables_are_empty_with_their_status():
     ({"models": ["spectrum_linear"]}, r"speed_shift.models: \['spectrum_linear'\]"),
     ({"detection": {"false_alarm_rates": [0.6]}}, r"speed_shift.detection .*false_alarm_rates must lie in \(0, 0.5\)"),
     ({"detection": {"supervised": ["spectrum_linear"]}}, "need the order spectra or raw windows"),
+    ({"detection": {"folds": ["group_by_run"]}}, r"folds must be \[leave_one_specimen_out\]"),
 ])
 def test_a_bad_section_is_refused_naming_the_key(section, message):
     with pytest.raises(ParameterError, match=message):

@@ -408,6 +408,10 @@ class SpeedShiftConfig:
             det = DetectionConfig.from_dict({**(detection or {}), **(section["detection"] or {})}, feature_names)
         except ParameterError as err:
             raise ParameterError(f"benchmark.speed_shift.detection (laid over benchmark.detection): {err}") from None
+        if det.folds != ("leave_one_specimen_out",) or det.feature_sets != ("standard",):
+            raise ParameterError("benchmark.speed_shift.detection: folds must be [leave_one_specimen_out] (a held-out "
+                                 "specimen tested in both domains) and feature_sets [standard], got "
+                                 f"{list(det.folds)} and {list(det.feature_sets)}")
         raw = [m for m in det.supervised if m in (*SPECTRUM_MODELS, *WINDOW_MODELS)]
         if raw:
             raise ParameterError(f"benchmark.speed_shift.detection.supervised: {raw} need the order spectra or raw "

@@ -165,7 +165,7 @@ def _test_views(domain: np.ndarray, profile: np.ndarray) -> list[tuple[str, str,
     """(test domain, test profile, rows) of every test view: each domain whole and, where the profile
     domain holds two profiles or more, each profile on its own."""
     views = [(CONSTANT, CONSTANT, domain == CONSTANT), (PROFILE, ALL_PROFILES, domain == PROFILE)]
-    names = [p for p in pd.unique(profile[domain == PROFILE])]
+    names = list(pd.unique(profile[domain == PROFILE]))
     if len(names) > 1:
         views += [(PROFILE, str(p), profile == p) for p in names]
     return views
