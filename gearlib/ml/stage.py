@@ -196,7 +196,7 @@ def write_benchmark(features_path: str | Path, out_dir: str | Path, benchmark_co
             shift_rows = of_variant
         if any(variant in pair for pair in pairs):
             transfer_tables[variant] = {"features": det_features, "spectra": spectra}
-        if other_faults(every):  # the fault-type benchmark, on every row
+        if other_faults(every):  # the fault-type benchmark, on every constant-speed row
             every_extra = [n for n in BASELINE_FEATURE_NAMES if n in every.columns and every[n].notna().all()]
             every_det = wide_table(every, [*feature_names, *every_extra], with_conditions=True)
             fault_detections.append(detect_faults(cfg, fault_cfg, every_det, variant, n_jobs=n_jobs, log=log))
