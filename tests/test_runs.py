@@ -19,7 +19,7 @@ from gearlib.dynamics.variation import simulate_specimen
 from gearlib.physics.faults import FaultCase
 from gearlib.physics.stiffness_table import stiffness_table_from_config
 from gearlib.signals.adc import lsb
-from gearlib.signals.condition_indicators import TACHO_MARGIN
+from gearlib.signals.order_tracking import TACHO_MARGIN
 from gearlib.signals.features import FEATURE_NAMES, compute_features
 from gearlib.signals.noise import floor_std, noise_model
 from gearlib.sensors.path import sensor_config

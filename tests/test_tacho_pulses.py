@@ -7,6 +7,7 @@ from gearlib.core.parameters import ParameterError
 from gearlib.sensors import tachometer as tc
 from gearlib.signals import condition_indicators as ci
 from gearlib.signals import tacho_pulses as tp
+from gearlib.signals.order_tracking import TACHO_MARGIN
 
 FS = 20_000.0
 NS = ci.SAMPLES_PER_REVOLUTION
@@ -61,7 +62,7 @@ def test_tacho_tsa_recovers_the_order_waveform_the_nominal_speed_tsa_smears():
 def test_one_revolution_window_takes_its_angle_from_the_neighbouring_pulses():
     t, phi, exact = ramp(1000.0, 0.15, 0.42)
     x = order_waveform(phi)
-    lo, hi = int(exact[1] * FS) - ci.TACHO_MARGIN, int(np.ceil(exact[2] * FS)) + ci.TACHO_MARGIN + 1
+    lo, hi = int(exact[1] * FS) - TACHO_MARGIN, int(np.ceil(exact[2] * FS)) + TACHO_MARGIN + 1
     window, pulses = x[lo:hi], exact - lo / FS
     reference = order_waveform(ANGLE)
     # constant speed between its own two pulses: the ramp's 3 % within the revolution shows

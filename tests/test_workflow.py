@@ -176,7 +176,7 @@ def test_records_hold_every_average_of_every_run_and_the_benchmark_reads_them(ru
 
 
 def test_windows_are_whole_revolutions(run):
-    from gearlib.signals.condition_indicators import TACHO_MARGIN
+    from gearlib.signals.order_tracking import TACHO_MARGIN
 
     windows = pd.read_parquet(run / "data/dataset/windows.parquet")
     n_rev = windows["fs_hz"] * 60.0 / windows["speed_rpm"]

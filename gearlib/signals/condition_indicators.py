@@ -23,15 +23,13 @@ are dimensionless.
 
 from __future__ import annotations
 
-import functools
-import math
-
 import numpy as np
 import scipy.fft
 import scipy.signal
 
 from gearlib.signals.indices import NULL_RTOL, as_signal
 from gearlib.core.parameters import ParameterError, check_range
+from gearlib.signals.order_tracking import check_samples_per_revolution, order_track
 from gearlib.signals.spectrum import amplitude_spectrum, check_teeth, envelope, mesh_band_hz, shaft_frequency_hz
 
 #: Default angular resolution of the TSA [samples per pinion revolution]: orders up to 511,
@@ -51,13 +49,6 @@ def whole_revolutions(n_samples: int, fs_hz: float, speed_rpm: float) -> int:
     fs = check_range("fs_hz", fs_hz, 0.0, low_open=True, unit="Hz")
     per_rev = fs / shaft_frequency_hz(speed_rpm)
     return int(np.floor((n_samples + 0.5) / per_rev))
-
-
-def _check_samples_per_revolution(samples_per_revolution) -> int:
-    if isinstance(samples_per_revolution, bool) or int(samples_per_revolution) != samples_per_revolution \
-            or samples_per_revolution < 8 or samples_per_revolution % 2:
-        raise ParameterError(f"samples_per_revolution = {samples_per_revolution!r} must be an even integer >= 8")
-    return int(samples_per_revolution)
 
 
 def time_synchronous_average(x, fs_hz: float, speed_rpm: float,
@@ -95,7 +86,7 @@ def synchronous_revolutions(x, fs_hz: float, speed_rpm: float,
     """The whole revolutions of ``x`` on the fixed angular grid of :func:`time_synchronous_average`,
     one row each (their mean is the TSA; the mean of the first N rows the TSA of N revolutions)."""
     arr = as_signal(x)
-    _check_samples_per_revolution(samples_per_revolution)
+    check_samples_per_revolution(samples_per_revolution)
     n_rev = whole_revolutions(arr.size, fs_hz, speed_rpm)
     per_rev = fs_hz / shaft_frequency_hz(speed_rpm)
     if n_rev < 1:
@@ -108,64 +99,21 @@ def synchronous_revolutions(x, fs_hz: float, speed_rpm: float,
     return grid.reshape(n_rev, int(samples_per_revolution))
 
 
-#: Upsampling factor and half length [input samples] of the band-limited interpolation of
-#: :func:`tacho_synchronous_average`: a Kaiser-windowed (beta = 10) low-pass with its cutoff at
-#: the input's Nyquist frequency, then a cubic spline at 1/4 of the new Nyquist frequency; a
-#: tone at 0.4 fs is interpolated to about 5e-4 of its amplitude.
-_INTERP_UPSAMPLING, _INTERP_HALF = 4, 16
-#: Samples a revolution needs before its first and after its last tacho pulse to be averaged:
-#: the interpolation filter's half length plus a sample each side.
-TACHO_MARGIN = _INTERP_HALF + 2
-
-
-@functools.cache
-def _interpolation_filter() -> np.ndarray:
-    taps = scipy.signal.firwin(2 * _INTERP_HALF * _INTERP_UPSAMPLING + 1, 1.0 / _INTERP_UPSAMPLING,
-                               window=("kaiser", 10.0))
-    taps.flags.writeable = False
-    return taps
-
-
-def tacho_revolutions(n_samples: int, fs_hz: float, pulse_times_s) -> tuple[int, int]:
-    """Indices (first, last) of the pulses that bound the revolutions a record of ``n_samples`` can average.
-
-    The pulses [s, from sample 0] at least :data:`TACHO_MARGIN` samples inside the record
-    (see :func:`tacho_synchronous_average`); they must be consecutive pulses, increasing.
-
-    Raises
-    ------
-    ParameterError
-        Fewer than two pulses, not increasing or not finite, or fewer than two inside the record.
-    """
-    pulses = np.asarray(pulse_times_s, dtype=float)
-    if pulses.ndim != 1 or pulses.size < 2 or not np.all(np.isfinite(pulses)) or not np.all(np.diff(pulses) > 0):
-        raise ParameterError(f"pulse_times_s must hold at least 2 increasing finite times [s], got {pulses!r}")
-    inside = np.flatnonzero((pulses >= TACHO_MARGIN / fs_hz) & (pulses <= (n_samples - 1 - TACHO_MARGIN) / fs_hz))
-    if inside.size < 2:
-        raise ParameterError(f"no revolution between pulses {TACHO_MARGIN} samples or more inside the "
-                             f"{n_samples}-sample record (pulses at {pulses} s, fs = {fs_hz:g} Hz)")
-    return int(inside[0]), int(inside[-1])
-
-
 def tacho_synchronous_average(x, fs_hz: float, pulse_times_s,
                               samples_per_revolution: int = SAMPLES_PER_REVOLUTION) -> np.ndarray:
     """TSA of ``x`` over the revolutions between consecutive tacho pulses (computed order tracking).
 
-    The shaft angle is known at the pulses only (2 pi k at pulse k); in between, the time of
-    each angle is interpolated through all the given pulse times
-    (``scipy.interpolate.make_interp_spline`` of degree min(3, pulses - 1) for t as a function
-    of angle: constant speed between two pulses, a not-a-knot cubic through four or more, which
-    follows a varying speed). Every revolution whose two pulses lie :data:`TACHO_MARGIN` samples
-    or more inside the record is sampled at M equally spaced angles by band-limited
-    interpolation of ``x`` (4-fold polyphase upsampling, ``scipy.signal.resample_poly``, then
-    a cubic interpolating spline, ``scipy.ndimage.map_coordinates``), M the longest revolution's samples rounded up to even
-    (at least ``samples_per_revolution``), so no order below the Nyquist frequency folds;
-    these revolutions are averaged, and the average is Fourier-resampled to
-    ``samples_per_revolution`` (``scipy.signal.resample``, as :func:`time_synchronous_average`
-    does, which drops the orders above the new Nyquist order). Pulses outside the record (the neighbours of a one-revolution
-    window) only shape the angle. Sample j of the result is at angle 2 pi j /
-    ``samples_per_revolution`` after a pulse. Unlike :func:`time_synchronous_average` nothing
-    assumes the speed constant, or known.
+    Every revolution whose two pulses lie :data:`gearlib.signals.order_tracking.TACHO_MARGIN`
+    samples or more inside the record is resampled at M equally spaced angles
+    (:func:`gearlib.signals.order_tracking.order_track`: the time of each angle from a cubic
+    spline through the pulse times, the signal read there by band-limited interpolation; M the
+    longest revolution's samples rounded up to even, at least ``samples_per_revolution``, so no
+    order below the Nyquist frequency folds); these revolutions are averaged, and the average is
+    Fourier-resampled to ``samples_per_revolution`` (``scipy.signal.resample``, as
+    :func:`time_synchronous_average` does, which drops the orders above the new Nyquist order).
+    Pulses outside the record (the neighbours of a one-revolution window) only shape the angle.
+    Sample j of the result is at angle 2 pi j / ``samples_per_revolution`` after a pulse. Unlike
+    :func:`time_synchronous_average` nothing assumes the speed constant, or known.
 
     Parameters
     ----------
@@ -189,7 +137,7 @@ def tacho_synchronous_average(x, fs_hz: float, pulse_times_s,
     ParameterError
         Bad pulse times, or no revolution inside the record.
     """
-    n = _check_samples_per_revolution(samples_per_revolution)
+    n = check_samples_per_revolution(samples_per_revolution)
     return revolution_average(tacho_revolution_samples(x, fs_hz, pulse_times_s, samples_per_revolution), n)
 
 
@@ -209,24 +157,8 @@ def tacho_revolution_samples(x, fs_hz: float, pulse_times_s,
     M is the longest revolution's samples rounded up to even, at least
     ``samples_per_revolution``; row k starts at the k-th pulse inside the record.
     """
-    from scipy.interpolate import make_interp_spline
-    from scipy.ndimage import map_coordinates
-
-    arr = as_signal(x)
-    fs = check_range("fs_hz", fs_hz, 0.0, low_open=True, unit="Hz")
-    n = _check_samples_per_revolution(samples_per_revolution)
-    pulses = np.asarray(pulse_times_s, dtype=float)
-    first, last = tacho_revolutions(arr.size, fs, pulses)
-    revolutions = last - first
-    # as many angles per revolution as the longest revolution has samples, so that no order the
-    # signal holds folds; the average is then cut to n like time_synchronous_average's
-    m = max(n, 2 * math.ceil(float(np.diff(pulses[first:last + 1]).max()) * fs / 2))
-    time_of_angle = make_interp_spline(2.0 * np.pi * np.arange(pulses.size), pulses, k=min(3, pulses.size - 1))
-    grid_s = time_of_angle(2.0 * np.pi * (first + np.arange(revolutions * m) / m))
-    fine = scipy.signal.resample_poly(arr, _INTERP_UPSAMPLING, 1, window=_interpolation_filter())
-    # the upsampled signal's cubic interpolating spline at the grid's times (in fine samples)
-    values = map_coordinates(fine, [grid_s * (_INTERP_UPSAMPLING * fs)], order=3, mode="mirror")
-    return values.reshape(revolutions, m)
+    record = order_track(x, fs_hz, pulse_times_s, samples_per_revolution)
+    return record.samples.reshape(record.revolutions, record.samples_per_revolution)
 
 
 def _order_masks(n_samples: int, teeth_pinion: int, shaft_harmonics: int) -> dict[str, np.ndarray]:

@@ -19,6 +19,7 @@ import numpy as np
 
 from gearlib.core.parameters import ParameterError, check_range
 from gearlib.signals import condition_indicators as ci
+from gearlib.signals.order_tracking import tacho_revolutions
 from gearlib.signals.features import (BaselineReference, analyse_average, baseline_reference, check_analysis,
                                       finished_baseline, finished_features)
 
@@ -51,7 +52,7 @@ def _averages(record: np.ndarray, fs_hz: float, speed_rpm: float, teeth_pinion: 
         bounds = [0] + [int(round(k * per_rev)) for k in range(1, rows.shape[0] + 1)]
     else:
         pulses = np.asarray(pulse_times_s, dtype=float)
-        first, last = ci.tacho_revolutions(arr.size, fs, pulses)
+        first, last = tacho_revolutions(arr.size, fs, pulses)
         rows = ci.tacho_revolution_samples(arr, fs, pulses, n)
         bounds = [math.ceil(t * fs) for t in pulses[first:last + 1]]
     for count in averaged:

@@ -13,7 +13,7 @@ import math
 import numpy as np
 
 from gearlib.core.parameters import ParameterError, check_range
-from gearlib.signals.condition_indicators import TACHO_MARGIN
+from gearlib.signals.order_tracking import TACHO_MARGIN
 
 
 def samples_per_revolution(fs_hz: float, speed_rpm: float) -> float:
