@@ -4,9 +4,11 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+import pandas as pd
 
 from gearlib.report.figures import paper as figures
 from gearlib.report.table3 import PAPER_TABLE3, TABLE3_INDICES
+from gearlib.signals.order_tracking import nominal_pulse_times_s, order_spectrum, order_track
 from report_helpers import (DEPTHS, SPEED_RPM, Z1, synthetic_signal, synthetic_single_pair, synthetic_spectrum,
                             synthetic_stiffness, synthetic_table3)
 
@@ -72,3 +74,24 @@ def test_table3_figure_draws_every_channel_and_the_paper():
     assert list(lines) == ["acc_y2", "mesh_force", "paper"]
     # relative to healthy: the paper's kurtosis goes 2.867 -> 3.116
     np.testing.assert_allclose(lines["paper"].get_ydata(), [1.0, 3.065 / 2.867, 3.116 / 2.867])
+
+
+def test_order_spectrum_figure_reads_the_synthetic_lines_at_their_orders():
+    """The synthetic signal's mesh harmonics sin(2 pi h 600 t) / h at 1000 rpm, tracked from the nominal
+    pulses: the order panel marks the mesh orders 36, 72, 108 and its curve reads 1 / h there (Hann
+    window, two whole revolutions, as the frequency spectrum reads them; measured 2.1e-6 relative, the
+    interpolation's)."""
+    signal = synthetic_signal(0.0)
+    x = signal["acc_y2"].to_numpy()
+    record = order_track(x, 20000.0, nominal_pulse_times_s(x.size, 20000.0, SPEED_RPM))
+    o, a = order_spectrum(record)
+    fig = figures.spectrum_figure({0.0: pd.DataFrame({"order": o, "amplitude": a})}, "acc_y2", Z1, 1.0,
+                                  harmonics=3, sidebands=2, orders=True)
+    overview = fig.axes[0]
+    marks = sorted(l.get_xdata()[0] for l in overview.get_lines()[1:])
+    assert marks == pytest.approx([36.0, 72.0, 108.0])
+    assert overview.get_xlabel() == "order [cycles per pinion revolution]"
+    curve = overview.get_lines()[0]
+    for h in (1, 2, 3):
+        at = np.argmin(np.abs(curve.get_xdata() - h * Z1))
+        assert curve.get_ydata()[at] == pytest.approx(1.0 / h, rel=2e-5)

@@ -25,11 +25,13 @@ from gearlib.report.figures.paper import (fem_crack_figure, reading_figure, spec
 from gearlib.report.html import HtmlReport, format_cell
 from gearlib.report.table3 import (PAPER_TABLE3, TABLE3_INDICES, table3_consistency, table3_side_by_side,
                                    table3_trends)
+from gearlib.signals.order_tracking import nominal_pulse_times_s, order_spectrum, order_track
 from gearlib.signals.sidebands import non_mesh_lines, sideband_table
 from gearlib.signals.spectrum import amplitude_spectrum
 
 #: Figure names of the page, in page order (also the PNG file names, ``<name>.png``).
-PAPER_FIGURES = ("stiffness", "g_point_readings", "fem_crack", "time_response", "spectrum", "table3_indices")
+PAPER_FIGURES = ("stiffness", "g_point_readings", "fem_crack", "time_response", "spectrum", "order_spectrum",
+                 "table3_indices")
 
 #: Table names of the page (``id`` of each ``<table>``).
 PAPER_TABLES = ("g_point_readings", "fem_crack", "sidebands", "table3_consistency", "table3", "table3_trends",
@@ -205,6 +207,23 @@ def paper_report(
                f"{zoom_h}·f_m, the harmonic with the largest sidebands for the deepest crack, with "
                f"the sidebands ± k f_s, f_s = {f_s:.2f} Hz (right). The healthy pair repeats "
                "every mesh period, so its sidebands stay at round-off level; a crack raises them.")
+    fs = float(run_metadata["fs_hz"])
+    orders = {}
+    for q, df in signals.items():
+        x = df[channel].to_numpy()
+        record = order_track(x, fs, nominal_pulse_times_s(x.size, fs, speed))
+        o, a = order_spectrum(record)
+        orders[q] = pd.DataFrame({"order": o, "amplitude": a})
+    rep.figure("order_spectrum",
+               spectrum_figure(orders, channel, z1, 1.0, zoom_harmonic=zoom_h, orders=True),
+               f"Order spectrum of {channel} beside the frequency spectrum above: the record resampled "
+               f"at equal pinion angles (computed order tracking, gearlib.signals.order_tracking; these runs "
+               f"have no tacho, so the angle is the nominal one, a pulse every {60e3 / speed:.1f} ms from "
+               f"the first sample), over the {record.revolutions} whole revolutions between the pulses "
+               f"inside the record, Hann window, the same amplitude scaling. At constant speed it is the "
+               f"frequency spectrum read in orders (order k at k f_s): the mesh orders h z1 = h {z1} and the "
+               f"sidebands ± k; under a varying speed (a tacho run) it keeps the lines that the frequency "
+               f"spectrum smears.")
     strays = non_mesh_lines(spectra[min(spectra)], f_m, float(run_metadata["fs_hz"]))
     if len(strays):
         folded = strays[strays["folded_harmonic"] > 0]

@@ -218,6 +218,7 @@ def spectrum_figure(
     sidebands: int = 6,
     zoom_harmonic: int = 1,
     label: Callable[[float], str] = depth_label,
+    orders: bool = False,
 ) -> Figure:
     """Amplitude spectra for several crack depths: mesh harmonics and shaft-order sidebands.
 
@@ -238,6 +239,10 @@ def spectrum_figure(
         The zoom shows h f_m ± (sidebands + 1) f_s for this harmonic h.
     label : callable
         Key -> panel title (default the crack depth's; the fault page passes a fault's severity).
+    orders : bool
+        Order spectra instead (columns ``order``, ``amplitude``; :func:`gearlib.signals.order_tracking.order_spectrum`):
+        ``mesh_frequency_Hz`` and ``shaft_frequency_Hz`` are then the mesh order z1 and 1, and the
+        axes read in orders.
 
     Returns
     -------
@@ -257,7 +262,7 @@ def spectrum_figure(
     tiny = np.finfo(float).tiny
     for row, q in enumerate(depths):
         s = spectra[q]
-        f = s["frequency_Hz"].to_numpy()
+        f = s["order" if orders else "frequency_Hz"].to_numpy()
         a = np.maximum(s["amplitude"].to_numpy(), tiny)
         band = (f > 0) & (f <= f_hi)
         ax[row, 0].semilogy(f[band], a[band], color=colors[q], lw=0.6)
@@ -274,13 +279,19 @@ def spectrum_figure(
         ax[row, 0].set_ylabel(f"amplitude [{unit}]", fontsize=8)
         for a_ in ax[row]:
             a_.grid(alpha=0.3)
-    ax[-1, 0].set_xlabel("frequency f [Hz]")
-    ax[-1, 1].set_xlabel("frequency f [Hz]")
-    ax[0, 0].set_title(f"dashed: mesh harmonics h·f_m, f_m = {mesh_frequency_Hz:g} Hz; "
-                       "shaded: zoom", fontsize=9)
-    ax[0, 1].set_title(f"zoom on {zoom_harmonic}·f_m, dotted: sidebands ± k·f_s, "
-                       f"f_s = {shaft_frequency_Hz:.2f} Hz", fontsize=9)
-    fig.suptitle(f"Amplitude spectrum of {channel}")
+    if orders:
+        x_label = "order [cycles per pinion revolution]"
+        titles = (f"dashed: mesh orders h·z1, z1 = {mesh_frequency_Hz:g}; shaded: zoom",
+                  f"zoom on order {zoom_harmonic}·z1, dotted: sidebands ± k")
+    else:
+        x_label = "frequency f [Hz]"
+        titles = (f"dashed: mesh harmonics h·f_m, f_m = {mesh_frequency_Hz:g} Hz; shaded: zoom",
+                  f"zoom on {zoom_harmonic}·f_m, dotted: sidebands ± k·f_s, f_s = {shaft_frequency_Hz:.2f} Hz")
+    ax[-1, 0].set_xlabel(x_label)
+    ax[-1, 1].set_xlabel(x_label)
+    ax[0, 0].set_title(titles[0], fontsize=9)
+    ax[0, 1].set_title(titles[1], fontsize=9)
+    fig.suptitle(f"{'Order' if orders else 'Amplitude'} spectrum of {channel}")
     return fig
 
 
