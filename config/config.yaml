@@ -87,6 +87,21 @@ simulation:
     amplitude_rpm: null            # sinusoidal: speed_rpm + amplitude_rpm sin(2 pi frequency_hz t). No defaults: no
     frequency_hz: null             # measured speed fluctuation of this drive exists
     file: null                     # table: a CSV with columns time_s [s] and speed_rpm [rpm], from time_s = 0 at speed_rpm
+  load_torque:                     # the load T_e(t) = T_e0 (1 + r(t)) on the gear shaft, T_e0 = T_p z2 / z1 (gearlib.dynamics.
+                                   # load_torque). The workflow runs constant loads only
+    kind: constant                 # constant (the paper's runs), or random: a seeded Gaussian r (seed, LOAD_STREAM)
+    rms_fraction: null             # random: rms of r, a fraction of T_e0, in [0, 0.225] (T_e >= 0.1 T_e0 at 4 rms;
+                                   # a realised r below 0.9 of -1 is refused). No defaults: no measured load of this rig
+    bandwidth_hz: null             # random: r's power spectral density is flat on (0, bandwidth_hz], zero above; at
+                                   # most 0.35 fs_hz, the anti-alias filter's pass band
+
+# The drive (gearlib.dynamics.drive): feed-forward T_p + J_eq dOmega/dt, and a PI speed loop on the motor (disk 1)
+# tuned by the symmetric optimum (a = 4) to a crossover f_c: K_p = J_eq 2 pi f_c, K_i = K_p 2 pi f_c / 4, the closed
+# loop's double pole at -pi f_c. A load that fluctuates needs the loop (f_c > 0).
+drive:
+  speed_loop_bandwidth_hz: 0.0     # f_c in [0, 50] Hz. 0: the ideal drive (gains 0, the speed imposed), the paper's
+                                   # model and the dataset's runs, bit-identical to them; 10-20 Hz is a usual
+                                   # industrial speed loop's (README: The mesh at the actual angle, and speed profiles)
 
 # Tooth faults besides the pitch crack (gearlib.physics.faults), each on pinion tooth 0, with their severities
 # in the unit of the key. Every severity grid and parameter here is an assumption (no measured fault of this

@@ -2,12 +2,15 @@
 
 A channel is ``<kind>_<dof>`` (kind ``disp``, ``vel`` or ``acc``; dof ``y1``..``y6`` or
 ``theta1``..``theta6`` of the 12-DOF model), the dynamic transmission error ``dte``, the mesh
-force ``mesh_force``, or a channel of the sensor path (``acc_housing``, ``tacho``).
+force ``mesh_force``, a channel of the drive (``DRIVE_CHANNELS``: the shaft speed an encoder at
+station 1 reads and the load torque applied) or of the sensor path (``acc_housing``, ``tacho``).
 """
 
 from __future__ import annotations
 
 DEFAULT_CHANNELS = ("acc_y1", "acc_y3", "acc_y4", "acc_y6", "acc_y2", "acc_y5", "dte", "mesh_force")
+#: Channels of the drive, recorded when requested (gearlib.dynamics.simulate): as MCC5-THU records them.
+DRIVE_CHANNELS = ("speed_rpm_actual", "load_torque_Nm")
 #: Channels of the sensor path (gearlib.sensors), added after the requested ones when it is on.
 SENSOR_CHANNELS = ("acc_housing", "tacho")
 
@@ -37,6 +40,10 @@ def channel_unit(name: str) -> str:
         return "m/s^2"
     if name == "tacho":
         return "V"
+    if name == "speed_rpm_actual":
+        return "rpm"
+    if name == "load_torque_Nm":
+        return "N·m"
     kind, dof = name.split("_", 1)
     return _UNITS[(kind, dof.rstrip("0123456789"))]
 
@@ -50,6 +57,11 @@ def channel_description(channel: str) -> str:
     if channel == "acc_housing":
         return ("housing acceleration along the line of action: the bearing forces through the housing's "
                 "resonances (sensor.housing)")
+    if channel == "speed_rpm_actual":
+        return ("actual speed of the pinion shaft at station 1, where an encoder reads it: the profile's n(t) plus "
+                "(60 / 2 pi) dtheta1/dt")
+    if channel == "load_torque_Nm":
+        return "load torque T_e(t) applied on the gear shaft (station 6; simulation.load_torque)"
     if channel == "tacho":
         return "once-per-revolution tachometer pulse of the pinion shaft (station 1; sensor.tachometer)"
     kind, _, dof = channel.partition("_")
@@ -67,5 +79,9 @@ def channel_label(channel: str) -> str:
         return f"transmission error u [{unit}]"
     if channel == "mesh_force":
         return f"mesh force F_m [{unit}]"
+    if channel == "speed_rpm_actual":
+        return f"pinion-shaft speed n {channel} [{unit}]"
+    if channel == "load_torque_Nm":
+        return f"load torque T_e {channel} [{unit}]"
     kind, _, dof = channel.partition("_")
     return f"{_DOF_NAMES.get(dof[-1], dof)} {_KINDS[kind]} {channel} [{unit}]"

@@ -23,6 +23,8 @@ SPECIMEN_STREAM = 3
 """Spawn-key tag of a specimen's draws (:func:`specimen_seed`)."""
 TORQUE_STREAM = 4
 """Spawn-key tag of a run's torque draw."""
+LOAD_STREAM = 5
+"""Spawn-key tag of a run's load-torque process (:func:`load_seed`)."""
 BASELINE_KEY = 1
 """Extra seed-key element of a baseline run's draws (torque, sensor noise): a baseline record is
 a run of its own, recorded before the monitored history, not a copy of the q = 0 run."""
@@ -61,7 +63,7 @@ def run_seed(
     seed : int
         Root seed of the configuration (``seed``).
     stream : int
-        :data:`TORQUE_STREAM` or :data:`NOISE_STREAM`.
+        :data:`TORQUE_STREAM`, :data:`NOISE_STREAM` or :data:`LOAD_STREAM`.
     crack_depth_mm, input_torque_Nm, speed_rpm : float
         Grid point: crack depth q [mm], input torque T_p [N·m], pinion speed [rpm].
     specimen : int
@@ -77,6 +79,17 @@ def run_seed(
     if min(key) < 0:
         raise ParameterError(f"seed key {key} must be non-negative (negative grid value or specimen)")
     return np.random.SeedSequence(int(seed), spawn_key=key)
+
+
+def load_seed(seed: int, crack_depth_mm: float, input_torque_Nm: float, speed_rpm: float,
+              specimen: int = 0) -> np.random.SeedSequence:
+    """Seed sequence of one run's random load torque (:mod:`gearlib.dynamics.load_torque`).
+
+    :func:`run_seed` of :data:`LOAD_STREAM` at the grid point, with |T_p| in the key and its sign
+    as an extra element (the command line simulates back-side contact, T_p < 0, too).
+    """
+    return run_seed(seed, LOAD_STREAM, crack_depth_mm, abs(input_torque_Nm), speed_rpm, specimen,
+                    int(input_torque_Nm < 0))
 
 
 def specimen_seed(seed: int, specimen: int, part: int) -> np.random.SeedSequence:

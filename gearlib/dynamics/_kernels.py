@@ -27,7 +27,16 @@ radian of pinion angle [1/rad], gain the same per radian of theta2 (0 at the nom
 theta_ref = theta2s [rad] and inertia the generalised forces per unit dOmega/dt [N·m s²/rad]
 (the torsions only: the loops add none to the translations). Which of ``knots`` and ``sine`` is
 None is a type numba compiles for: each profile kind gets a loop of its own, free of the others'
-branches (a run-time switch between them cost ~20 % of a step).
+branches (a run-time switch between them cost ~20 % of a step). Two more optional arguments,
+None by default and pruned alike (:meth:`gearlib.dynamics.model.Model.drive_args`)::
+
+    load = (load_table, load_rate) or None     # a load torque that fluctuates
+    drive = (k_i / J_1, k_p / J_1) or None     # the drive's speed loop
+
+with load_table the fluctuation dT_e [N·m] of the load on disk 6 at load_rate samples per second,
+periodic, interpolated linearly at each stage's time (and subtracted from the constant force
+-T_e0 on theta6), and k_i [N·m/rad], k_p [N·m·s/rad] the speed loop's spring and damper from
+theta1 to the ground over disk 1's inertia J_1 [kg·m²] (:mod:`gearlib.dynamics.drive`).
 
 All kernels live in this one module: numba's on-disk cache of a function is not invalidated
 when an inlined helper in another file changes.
@@ -42,6 +51,8 @@ from numba import njit
 DISP, VEL, ACC, DTE, MESH_FORCE = 0, 1, 2, 3, 4
 N_COORD = 12  # coordinates of the 12-DOF model
 PINION_TORSION = 7  # index of theta2 in the state (gearlib.dynamics.model.DOF_NAMES)
+DRIVE_TORSION = 6  # theta1, where the drive's speed loop acts
+LOAD_TORSION = 11  # theta6, where the load torque acts
 # fused multiply-add only (no reordering, no finite-math assumptions): ~8 % faster steps.
 # The helpers are inlined by numba itself (inline="always"), which lets it drop the reference
 # counting of the parameter arrays at every call: ~35 % faster steps.
@@ -177,15 +188,18 @@ def rhs(t, x, dx, p):
 
 
 @njit(cache=True, fastmath=_FLAGS)
-def rhs_angle(t, x, dx, p, motion, knots, sine):
-    """:func:`rhs` with the mesh and forces of :func:`rk4_run_angle` (``motion``, ``knots``, ``sine``)."""
+def rhs_angle(t, x, dx, p, motion, knots, sine, load=None, drive=None):
+    """:func:`rhs` with the mesh and forces of :func:`rk4_run_angle` (``motion``, ``knots``, ``sine``, ``load``, ``drive``)."""
     w0, spr, gain, ref, inertia = motion
     k_table = p[7]
     s, rate, a, _ = _nominal_position(t, w0, knots, sine, spr, k_table.shape[0], 0)
     force = p[1].copy()
     _driven_force(p[1], inertia, a, force)
+    _load_force(p[1], inertia, a, t, load, force)
     km, e, de = _mesh_at_angle(s, rate, x, k_table, p[8], gain, ref)
-    return _rhs_mesh(km, e, de, force, x, dx, p)
+    u, fm = _rhs_mesh(km, e, de, force, x, dx, p)
+    _drive_feedback(x, dx, drive)
+    return u, fm
 
 
 @njit(cache=True, fastmath=_FLAGS, inline="always")
@@ -196,6 +210,28 @@ def _driven_force(force, inertia, a, out):
     """
     for d in range(N_COORD // 2, N_COORD):
         out[d] = force[d] + a * inertia[d]
+
+
+@njit(cache=True, fastmath=_FLAGS, inline="always")
+def _load_force(force, inertia, a, t, load, out):
+    """out[theta6] = its constant force and inertial torque less the load's fluctuation dT_e(t), if ``load``.
+
+    ``load`` = (table [N·m], rate [1/s]) is looked up periodically as the mesh tables are
+    (:func:`mesh_excitation` of the table with itself).
+    """
+    if load is not None:
+        table, rate = load
+        d = LOAD_TORSION
+        out[d] = force[d] + a * inertia[d] - mesh_excitation(t, table, table, rate)[0]
+
+
+@njit(cache=True, fastmath=_FLAGS, inline="always")
+def _drive_feedback(x, dx, drive):
+    """Add the speed loop's torque -k_i theta1 - k_p dtheta1/dt over J_1 to d²theta1/dt², if ``drive``."""
+    if drive is not None:
+        ki, kp = drive
+        d = DRIVE_TORSION
+        dx[N_COORD + d] -= ki * x[d] + kp * x[N_COORD + d]
 
 
 @njit(cache=True, fastmath=_FLAGS, inline="always")
@@ -406,14 +442,16 @@ def rk4_run(x, period0, n_periods, decim, dt, skip, out, kinds, dofs, p, average
 
 @njit(cache=True, fastmath=_FLAGS, nogil=True)
 def rk4_run_angle(x, period0, n_periods, decim, dt, skip, out, kinds, dofs, p, motion, knots, sine, average=False,
-                  table_steps=0):
+                  table_steps=0, load=None, drive=None):
     """:func:`rk4_run` with the mesh at a state-dependent angle and the speed profile's torques.
 
     Each RK4 stage reads the tables at its own state's pinion angle, Phi(t) + (theta2 -
     theta_ref) at the actual angle (``gain`` > 0, :func:`_mesh_at_angle`), and adds the inertial torques ``inertia`` dOmega/dt of
-    the profile at its time to the constant forces. ``table_steps`` > 0 (a constant profile only)
-    evaluates the profile at each step's phase in the tables' period, as :func:`rk4_run` does.
-    Arguments, recording and returns as for :func:`rk4_run`; ``motion`` as in the module docstring.
+    the profile at its time to the constant forces, and the load's fluctuation at its time
+    (``load``); the speed loop (``drive``) acts on each stage's state. ``table_steps`` > 0 (a
+    constant profile and load only) evaluates the profile at each step's phase in the tables'
+    period, as :func:`rk4_run` does. Arguments, recording and returns as for :func:`rk4_run`;
+    ``motion``, ``load`` and ``drive`` as in the module docstring.
     """
     w0, spr, gain, ref, inertia = motion
     m = 2 * N_COORD
@@ -435,6 +473,7 @@ def rk4_run_angle(x, period0, n_periods, decim, dt, skip, out, kinds, dofs, p, m
     s_a, r_a, a_a, seg = _nominal_position(first * dt, w0, knots, sine, spr, n, 0)
     if varying:
         _driven_force(force, inertia, a_a, fa)
+    _load_force(force, inertia, a_a, first * dt, load, fa)
     for g in range(period0, period0 + n_periods):
         for s in range(decim):
             step = g * decim + s
@@ -442,22 +481,28 @@ def rk4_run_angle(x, period0, n_periods, decim, dt, skip, out, kinds, dofs, p, m
             t = phase * dt
             km, e, de = _mesh_at_angle(s_a, r_a, x, k_table, e_table, gain, ref)
             u, fm = _rhs_mesh(km, e, de, fa, x, k1, p)
+            _drive_feedback(x, k1, drive)
             _record(out, g, s, step, decim, skip, average, kinds, dofs, x, k1, u, fm, weight, before)
             _advance(x, k1, h2, xt)
             s_b, r_b, a_b, seg = _nominal_position(t + h2, w0, knots, sine, spr, n, seg)
             if varying:
                 _driven_force(force, inertia, a_b, fb)
+            _load_force(force, inertia, a_b, t + h2, load, fb)
             km, e, de = _mesh_at_angle(s_b, r_b, xt, k_table, e_table, gain, ref)
             _rhs_mesh(km, e, de, fb, xt, k2, p)
+            _drive_feedback(xt, k2, drive)
             _advance(x, k2, h2, xt)
             km, e, de = _mesh_at_angle(s_b, r_b, xt, k_table, e_table, gain, ref)
             _rhs_mesh(km, e, de, fb, xt, k3, p)
+            _drive_feedback(xt, k3, drive)
             _advance(x, k3, dt, xt)
             s_a, r_a, a_a, seg = _nominal_position((phase + 1) * dt, w0, knots, sine, spr, n, seg)
             if varying:
                 _driven_force(force, inertia, a_a, fa)
+            _load_force(force, inertia, a_a, (phase + 1) * dt, load, fa)
             km, e, de = _mesh_at_angle(s_a, r_a, xt, k_table, e_table, gain, ref)
             _rhs_mesh(km, e, de, fa, xt, k4, p)
+            _drive_feedback(xt, k4, drive)
             _combine(x, k1, k2, k3, k4, h6)
         bad = _first_non_finite(x)
         if bad >= 0:

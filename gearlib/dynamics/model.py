@@ -45,7 +45,20 @@ Inertial torques of a speed profile
     included, vibrates freely about it as at constant speed; at constant speed the model is the
     constant-speed model. Quasi-statically the gear line's inertia torque passes through the
     mesh: the mean mesh force is (T_e + rho (J_4 + J_5 + J_6) dOmega/dt) / r_b2.
-    A load that fluctuates would drive the rigid-body mode, which needs feedback (not modelled).
+
+How the speed is reached: the drive's speed loop and the load
+    By default (``speed_loop_bandwidth_hz = 0``) the speed is imposed as above: the ideal
+    feed-forward drive, gains 0, the paper's model. A load torque that fluctuates,
+    T_e(t) = T_e0 (1 + r(t)) on disk 6 (:mod:`gearlib.dynamics.load_torque`), puts rho T_e0 r(t)
+    on the rigid-body mode, which has no stiffness: the speed is then reached through a PI
+    speed loop on the motor (:mod:`gearlib.dynamics.drive`), a damper K_p = J_eq omega_c
+    [N·m·s/rad] and a spring K_i = J_eq omega_c² / 4 [N·m/rad] from theta1 to the ground
+    (``drive_damping``, ``drive_stiffness``), omega_c = 2 pi f_c the loop's crossover (the
+    symmetric optimum with a = 4): the rigid-body pair of eigenvalues moves from 0 to the
+    double pole -omega_c / 2 (at 10 Hz: K_p = 0.081 N·m·s/rad, K_i = 1.28 N·m/rad, poles
+    -31.4 1/s for the default J_eq = 1.29e-3 kg·m²). The load's fluctuation turns the speed
+    at disk 1 by -rho s dT_e / (J_eq s² + K_p s + K_i) and, quasi-statically, passes through
+    the mesh: the mean mesh force follows T_e(t) / r_b2.
 
 The pinion's angle at the mesh
     ``mesh_angle = "nominal"`` reads k_m and e at the nominal angle Phi(t) (the paper's model).
@@ -66,14 +79,15 @@ variables of the same model, integrated by the same engine.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 import scipy.linalg
 
 from gearlib.physics.geometry import tooth_profile
 from gearlib.core.parameters import GearPair, ParameterError, System, check_integer, load_torque_Nm
-from gearlib.dynamics import _kernels
+from gearlib.dynamics import _kernels, drive, load_torque
+from gearlib.dynamics.load_torque import LoadTorque
 from gearlib.dynamics.speed_profile import SpeedProfile, as_profile
 
 N_DOF = 12
@@ -143,6 +157,11 @@ class Model:
         Whether the mesh damper also acts inside the backlash.
     mean_mesh_stiffness : float
         k_m0 [N/m], where the system is linearised by default.
+    drive_stiffness, drive_damping : float
+        The drive's speed loop as a spring K_i [N·m/rad] and a damper K_p [N·m·s/rad] from
+        theta1 to the ground (module docstring); 0 for the ideal drive.
+    load : LoadTorque
+        The load torque's fluctuation about T_e0 (:mod:`gearlib.dynamics.load_torque`).
     """
 
     mass: np.ndarray
@@ -162,12 +181,28 @@ class Model:
     samples_per_rad: float
     speed_profile: SpeedProfile
     mesh_angle: str = "nominal"
+    drive_stiffness: float = 0.0
+    drive_damping: float = 0.0
+    load: LoadTorque = field(default_factory=load_torque.constant)
 
     @property
     def uses_angle_kernel(self) -> bool:
-        """Whether the mesh is read at a state-dependent angle or the speed varies
-        (:func:`gearlib.dynamics._kernels.rk4_run_angle`), not at Omega t (``rk4_run``)."""
-        return self.mesh_angle == "actual" or not self.speed_profile.is_constant
+        """Whether the mesh is read at a state-dependent angle, the speed or the load varies or the
+        speed loop acts (:func:`gearlib.dynamics._kernels.rk4_run_angle`), not the ideal drive at Omega t (``rk4_run``)."""
+        return (self.mesh_angle == "actual" or not self.speed_profile.is_constant or not self.load.is_constant
+                or self.drive_stiffness != 0.0 or self.drive_damping != 0.0)
+
+    def _line_ratios(self) -> np.ndarray:
+        """rho_i on each torsion: 1 on the pinion line, r_b1 / r_b2 on the gear line; 0 on the translations."""
+        rho = np.zeros(N_DOF)
+        rho[[_TH[1], _TH[2], _TH[3]]] = 1.0
+        rho[[_TH[4], _TH[5], _TH[6]]] = -self.mesh_coefficients[2] / self.mesh_coefficients[3]
+        return rho
+
+    @property
+    def equivalent_inertia_kg_m2(self) -> float:
+        """J_eq = sum_i rho_i² J_i [kg·m²]: the train's inertia referred to the pinion shaft."""
+        return float(np.sum(self._line_ratios()**2 * self.mass))
 
     def inertial_torques(self) -> np.ndarray:
         """Generalised forces per unit drive acceleration dOmega/dt [N·m per rad/s²] (module docstring).
@@ -176,12 +211,17 @@ class Model:
         line), plus the drive's feed-forward J_eq = sum_i rho_i² J_i on disk 1; zero on the
         translations. Their sum weighted by rho_i, the force on the rigid-body mode, is zero.
         """
-        rho = np.zeros(N_DOF)
-        rho[[_TH[1], _TH[2], _TH[3]]] = 1.0
-        rho[[_TH[4], _TH[5], _TH[6]]] = -self.mesh_coefficients[2] / self.mesh_coefficients[3]
-        torque = -rho * self.mass
-        torque[_TH[1]] += float(np.sum(rho**2 * self.mass))
+        torque = -self._line_ratios() * self.mass
+        torque[_TH[1]] += self.equivalent_inertia_kg_m2
         return torque
+
+    def drive_args(self) -> tuple:
+        """``(load, drive)`` of :func:`gearlib.dynamics._kernels.rk4_run_angle` (its module docstring), None where unused."""
+        loop = None
+        if self.drive_stiffness != 0.0 or self.drive_damping != 0.0:
+            inertia = self.mass[_TH[1]]
+            loop = (float(self.drive_stiffness / inertia), float(self.drive_damping / inertia))
+        return self.load.kernel_args(-float(self.external_force[_TH[6]])), loop
 
     def motion_args(self) -> tuple:
         """``(motion, knots, sine)`` of :func:`gearlib.dynamics._kernels.rk4_run_angle` (its module docstring)."""
@@ -231,18 +271,22 @@ class Model:
         return a
 
     def stiffness_matrix(self, mesh_stiffness_N_per_m: float | None = None) -> np.ndarray:
-        """K of the system linearised in contact: shafts, bearings and k_m w w^T [N/m, N·m/rad].
+        """K of the system linearised in contact: shafts, bearings, the speed loop's K_i and k_m w w^T [N/m, N·m/rad].
 
         ``mesh_stiffness_N_per_m`` defaults to k_m0.
         """
         k = self.mean_mesh_stiffness if mesh_stiffness_N_per_m is None else mesh_stiffness_N_per_m
         w = self.mesh_vector()
-        return self._assemble(self.coupling_stiffness, self.ground_stiffness) + k * np.outer(w, w)
+        a = self._assemble(self.coupling_stiffness, self.ground_stiffness) + k * np.outer(w, w)
+        a[_TH[1], _TH[1]] += self.drive_stiffness  # the speed loop's K_i
+        return a
 
     def damping_matrix(self) -> np.ndarray:
-        """C of the system linearised in contact: shafts, bearings and c_m w w^T."""
+        """C of the system linearised in contact: shafts, bearings, the speed loop's K_p and c_m w w^T."""
         w = self.mesh_vector()
-        return self._assemble(self.coupling_damping, self.ground_damping) + self.mesh_damping * np.outer(w, w)
+        a = self._assemble(self.coupling_damping, self.ground_damping) + self.mesh_damping * np.outer(w, w)
+        a[_TH[1], _TH[1]] += self.drive_damping
+        return a
 
     def state_matrix(self, mesh_stiffness_N_per_m: float | None = None) -> np.ndarray:
         """A of dx/dt = A x + b for the linearised system in contact, x = (q, dq/dt)."""
@@ -287,6 +331,8 @@ def build_model(
     damping_across_gap: bool = False,
     table_revolutions: int = 1,
     mesh_angle: str = "nominal",
+    load: LoadTorque | None = None,
+    speed_loop_bandwidth_hz: float = 0.0,
 ) -> Model:
     """Assemble the 12-DOF model of ``system`` at one operating point.
 
@@ -309,6 +355,11 @@ def build_model(
         Pinion revolutions the tables span (their period; 5 for the tooth pairings of a 36/90 pair).
     mesh_angle : str
         Read the tables at the ``"nominal"`` or the ``"actual"`` pinion angle (module docstring).
+    load : LoadTorque, optional
+        The load torque's fluctuation (:mod:`gearlib.dynamics.load_torque`); default constant.
+    speed_loop_bandwidth_hz : float
+        Crossover f_c [Hz] of the drive's PI speed loop (:mod:`gearlib.dynamics.drive`), in
+        [0, 50]; 0, the default, is the ideal feed-forward drive.
 
     Returns
     -------
@@ -318,6 +369,7 @@ def build_model(
         raise ParameterError(f"mesh_angle = {mesh_angle!r}: allowed {', '.join(MESH_ANGLES)}")
     profile = as_profile(speed_rpm)
     revolutions = check_integer("table_revolutions", table_revolutions, 1)
+    drive.check_bandwidth(speed_loop_bandwidth_hz)
     table = np.ascontiguousarray(stiffness_N_per_m, dtype=np.float64)
     error = (np.zeros_like(table) if static_error_m is None
              else np.ascontiguousarray(static_error_m, dtype=np.float64))
@@ -333,7 +385,7 @@ def build_model(
     force = np.zeros(N_DOF)
     force[_TH[1]] = input_torque_Nm
     force[_TH[6]] = -load_torque_Nm(input_torque_Nm, system.gears)
-    return Model(
+    model = Model(
         mass=np.array(system.mass_kg + system.inertia_kg_m2, dtype=np.float64),
         external_force=force,
         coupling_stiffness=np.array([c[0] for c in couplings]),
@@ -351,7 +403,12 @@ def build_model(
         samples_per_rad=table.size / (2.0 * math.pi * revolutions),
         speed_profile=profile,
         mesh_angle=mesh_angle,
+        load=load_torque.constant() if load is None else load,
     )
+    if speed_loop_bandwidth_hz == 0.0:
+        return model
+    proportional, integral = drive.speed_loop_gains(speed_loop_bandwidth_hz, model.equivalent_inertia_kg_m2)
+    return replace(model, drive_stiffness=integral, drive_damping=proportional)
 
 
 @dataclass(frozen=True, eq=False)

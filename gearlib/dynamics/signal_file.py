@@ -9,11 +9,12 @@ from __future__ import annotations
 
 import pandas as pd
 
-from gearlib.core.channels import channel_unit
+from gearlib.core.channels import DEFAULT_CHANNELS, DRIVE_CHANNELS, channel_unit
 from gearlib.core.io import write_parquet
 from gearlib.core.parameters import System, load_config, load_torque_Nm
-from gearlib.dynamics import speed_profile
-from gearlib.dynamics.simulate import check_operating_point, simulate
+from gearlib.core.seeds import load_seed
+from gearlib.dynamics import load_torque, speed_profile
+from gearlib.dynamics.simulate import check_drive_and_load, check_operating_point, simulate
 from gearlib.physics.faults import FaultCase
 from gearlib.physics.stiffness_table import stiffness_table_from_config
 from gearlib.sensors.path import sensor_config
@@ -57,7 +58,10 @@ def write_simulation(
     -------
     Path
         The written file. Its metadata hold the operating point, the step, the gear teeth, the
-        full merged configuration, the fault (with one) and the gearlib version.
+        full merged configuration, the fault (with one) and the gearlib version. With a random
+        ``simulation.load_torque`` (seeded by :func:`gearlib.core.seeds.load_seed` of the run, specimen 0)
+        or the drive's speed loop on, the drive's channels ``speed_rpm_actual`` and
+        ``load_torque_Nm`` follow the default ones (a constant-load run with the ideal drive keeps its columns).
     """
     config = load_config(config_path)
     system = System.from_config(config)
@@ -68,10 +72,16 @@ def write_simulation(
     # the operating point and the speed profile are checked before the stiffness table is computed
     check_operating_point(input_torque_Nm, speed_rpm, duration_s, fs, transient, safety)
     profile = speed_profile.from_config(sim["speed_profile"], speed_rpm)
+    loop_hz = config["drive"]["speed_loop_bandwidth_hz"]
+    load = load_torque.from_config(sim["load_torque"], transient + duration_s,
+                                   load_seed(config["seed"], crack_depth_m * 1e3, input_torque_Nm, speed_rpm))
+    check_drive_and_load(load, loop_hz, fs, name="drive.speed_loop_bandwidth_hz")
+    channels = DEFAULT_CHANNELS + (DRIVE_CHANNELS if not load.is_constant or loop_hz else ())
     table = stiffness_table_from_config(config, crack_depth_m, fault=fault)
     df = simulate(system, table["mesh_stiffness_N_per_m"].to_numpy(), input_torque_Nm, profile,
-                  duration_s, fs, transient, step_safety=safety, progress=progress, sensor=sensor_config(config),
-                  mesh_angle=sim["mesh_angle"])
+                  duration_s, fs, transient, channels=channels, step_safety=safety, progress=progress,
+                  sensor=sensor_config(config), mesh_angle=sim["mesh_angle"], load=load,
+                  speed_loop_bandwidth_hz=loop_hz)
     metadata = signal_metadata(df, system, config, crack_depth_m, input_torque_Nm, speed_rpm, fs, transient,
                                duration_s)
     if fault is not None:

@@ -11,19 +11,27 @@ Start
     Only the stiffness variation is then a transient, which the heavily damped system sheds in
     tens of milliseconds (its slowest non-rigid eigenvalue is about -460 1/s).
 
-Mesh angle and speed
-    ``mesh_angle`` reads the mesh tables at the pinion's nominal or actual angle, and
-    ``speed_rpm`` may be a speed profile (:mod:`gearlib.dynamics.model`,
-    :mod:`gearlib.dynamics.speed_profile`). The nominal angle at constant speed runs the
-    constant-speed kernel (:func:`gearlib.dynamics._kernels.rk4_run`); anything else the
-    angle-indexed one (``rk4_run_angle``). The step and the highest speed it allows are in
+Mesh angle, speed, load and drive
+    ``mesh_angle`` reads the mesh tables at the pinion's nominal or actual angle,
+    ``speed_rpm`` may be a speed profile and ``load`` a load torque that fluctuates, which the
+    drive's speed loop (``speed_loop_bandwidth_hz``) holds to the profile
+    (:mod:`gearlib.dynamics.model`, :mod:`gearlib.dynamics.speed_profile`,
+    :mod:`gearlib.dynamics.load_torque`, :mod:`gearlib.dynamics.drive`). The nominal angle at
+    constant speed and load with the ideal drive runs the constant-speed kernel
+    (:func:`gearlib.dynamics._kernels.rk4_run`); anything else the angle-indexed one
+    (``rk4_run_angle``). The step and the highest speed it allows are in
     :mod:`gearlib.dynamics.step`.
 
 Output
     Column ``time_s`` is the time since the start [s] (the first row lies at the end of the
     transient), so the pinion's nominal angle is 2 pi n / 60 time_s (Phi(time_s) of a profile). The transient and the
     duration are rounded to whole output samples. ``dte`` is u, the argument of the backlash
-    function: y2 - y5 + r_b1 theta2 - r_b2 theta5 plus the static error, if any.
+    function: y2 - y5 + r_b1 theta2 - r_b2 theta5 plus the static error, if any. The drive's
+    channels (:data:`gearlib.core.channels.DRIVE_CHANNELS`), when requested:
+    ``speed_rpm_actual`` = n(t) + (60 / 2 pi) dtheta1/dt [rpm], the speed at station 1 (the
+    tacho's) from the filtered dtheta1/dt, and ``load_torque_Nm``, the T_e(t) [N·m] applied on
+    disk 6 at the output instants (band-limited to the filter's pass band by
+    :func:`check_drive_and_load`, so it needs no filtering).
 
 Anti-aliasing
     The system's modes reach 14.3 kHz (``gearlib modes``), above the Nyquist frequency of the
@@ -47,9 +55,10 @@ import functools
 import numpy as np
 import pandas as pd
 
-from gearlib.core.channels import DEFAULT_CHANNELS
-from gearlib.core.parameters import ParameterError, System, check_range
-from gearlib.dynamics import _kernels
+from gearlib.core.channels import DEFAULT_CHANNELS, DRIVE_CHANNELS
+from gearlib.core.parameters import ParameterError, System, check_range, load_torque_Nm
+from gearlib.dynamics import _kernels, drive
+from gearlib.dynamics.load_torque import LoadTorque
 from gearlib.dynamics.model import DOF_NAMES, GROUNDS, Model, build_model
 from gearlib.dynamics.speed_profile import as_profile
 from gearlib.dynamics.step import check_speed, step_for_output, table_period_steps
@@ -61,6 +70,7 @@ _KINDS = {"disp": _kernels.DISP, "vel": _kernels.VEL, "acc": _kernels.ACC}
 ALL_CHANNELS = tuple(f"{k}_{d}" for k in _KINDS for d in DOF_NAMES) + ("dte", "mesh_force")
 # what the housing path integrates: the bearing stations' displacement and velocity
 _BEARING_CHANNELS = tuple(f"{k}_{d}" for k in ("disp", "vel") for d in GROUNDS)
+_SPEED_SOURCE = "vel_theta1"  # what speed_rpm_actual is made of
 _CHUNK_STEPS = 1 << 17  # steps per kernel call between progress-bar updates
 OVERSAMPLE = 8  # internal samples per output sample ahead of the anti-alias filter
 PASS_BAND, ANTI_ALIAS_CUTOFF, STOP_BAND = 0.35, 0.4, 0.45  # anti-alias filter edges, fractions of fs
@@ -82,7 +92,8 @@ def _channel_codes(channels) -> tuple[np.ndarray, np.ndarray]:
     if bad or not channels:
         raise ParameterError(
             f"channels = {list(channels)!r}: each must be one of disp_/vel_/acc_ + y1..y6 or "
-            f"theta1..theta6, 'dte' or 'mesh_force' (unknown: {bad}); at least one"
+            f"theta1..theta6, 'dte', 'mesh_force' or {' or '.join(map(repr, DRIVE_CHANNELS))} (unknown: {bad}); "
+            "at least one"
         )
     kinds, dofs = [], []
     for c in channels:
@@ -95,6 +106,42 @@ def _channel_codes(channels) -> tuple[np.ndarray, np.ndarray]:
             kinds.append(_KINDS[kind]), dofs.append(DOF_NAMES.index(dof))
     # unsigned indices spare the kernel numba's negative-index wraparound
     return np.array(kinds, dtype=np.int64), np.array(dofs, dtype=np.uint32)
+
+
+def _kernel_channels(channels) -> tuple:
+    """The engine's channels of a request: those not of the drive, and dtheta1/dt for ``speed_rpm_actual``
+    (or when only drive channels are asked for)."""
+    channels = tuple(channels)
+    kernel = tuple(c for c in channels if c not in DRIVE_CHANNELS)
+    if "speed_rpm_actual" in channels or (channels and not kernel):
+        kernel += (_SPEED_SOURCE,)
+    return kernel
+
+
+def check_drive_and_load(load: LoadTorque | None, speed_loop_bandwidth_hz: float, fs_hz: float,
+                         name: str = "speed_loop_bandwidth_hz") -> None:
+    """Refuse a speed loop out of range, a load that fluctuates without it, or one faster than the record resolves.
+
+    ``name`` is the speed loop's key in messages (``drive.speed_loop_bandwidth_hz`` from the
+    configuration); the load's keys carry its ``prefix``.
+
+    Raises
+    ------
+    ParameterError
+        f_c outside [0, 50] Hz; a load that is not constant with f_c = 0 (its rigid-body rotation has
+        no stiffness: the speed would drift); a load bandwidth above ``PASS_BAND`` fs_hz.
+    """
+    drive.check_bandwidth(speed_loop_bandwidth_hz, name)
+    if load is None or load.is_constant:
+        return
+    if speed_loop_bandwidth_hz == 0.0:
+        raise ParameterError(
+            f"{name} = {speed_loop_bandwidth_hz!r} Hz with a load torque that fluctuates ({load.prefix}kind = "
+            f"{load.kind}): allowed range (0, {drive.MAX_BANDWIDTH_HZ:g}] Hz, the drive's speed loop: the train's "
+            "rigid-body rotation has no stiffness, and without the loop the speed would drift")
+    check_range(f"{load.prefix}bandwidth_hz", load.bandwidth_hz, 0.0, PASS_BAND * fs_hz, unit="Hz",
+                reason=f"the anti-alias filter's pass band at fs_hz = {fs_hz:g} Hz; a faster load is not "
+                       "resolved by the record")
 
 
 def check_operating_point(input_torque_Nm, speed_rpm, duration_s, fs_hz, transient_s, step_safety):
@@ -173,10 +220,11 @@ def integrate(model: Model, x0: np.ndarray, dt: float, decim: int, skip: int, n_
     table_steps = table_period_steps(model, dt)
     if model.uses_angle_kernel:
         motion, knots, sine = model.motion_args()
+        load, loop = model.drive_args()
 
         def run(g, n):
             return _kernels.rk4_run_angle(x, g, n, decim, dt, skip, out, kinds, dofs, p, motion, knots, sine,
-                                          average, table_steps)
+                                          average, table_steps, load, loop)
     else:
         def run(g, n):
             return _kernels.rk4_run(x, g, n, decim, dt, skip, out, kinds, dofs, p, average, table_steps)
@@ -218,6 +266,8 @@ def simulate(
     table_revolutions: int = 1,
     sensor: SensorPath | None = None,
     mesh_angle: str = "nominal",
+    load: LoadTorque | None = None,
+    speed_loop_bandwidth_hz: float = 0.0,
 ) -> pd.DataFrame:
     """Time response of the gear-rotor-bearing system, from rest in static equilibrium.
 
@@ -242,7 +292,8 @@ def simulate(
     channels : sequence of str
         ``<kind>_<dof>`` (kind disp/vel/acc, dof y1..y6/theta1..theta6), ``dte`` (u, the
         relative displacement along the line of action including the static error [m]) and
-        ``mesh_force`` (F_m [N]).
+        ``mesh_force`` (F_m [N]), and the drive's ``speed_rpm_actual`` [rpm] and
+        ``load_torque_Nm`` [N·m] (module docstring).
     dt_s : float, optional
         Integration step [s]; must be RK4-stable and divide the internal sampling period
         1/(OVERSAMPLE fs) (1/fs without anti-aliasing). Default: derived (module doc).
@@ -265,6 +316,11 @@ def simulate(
     mesh_angle : str
         Read the mesh tables at the pinion's ``"nominal"`` or ``"actual"`` angle
         (:mod:`gearlib.dynamics.model`).
+    load : LoadTorque, optional
+        The load torque's fluctuation about T_e0 (:mod:`gearlib.dynamics.load_torque`); default constant.
+    speed_loop_bandwidth_hz : float
+        Crossover f_c [Hz] of the drive's PI speed loop (:mod:`gearlib.dynamics.drive`), in [0, 50];
+        0, the default, is the ideal feed-forward drive. A load that fluctuates needs f_c > 0.
 
     Returns
     -------
@@ -273,7 +329,8 @@ def simulate(
         sensor channels, if any. The step
         used is in ``df.attrs["dt_s"]``, the filter's -6 dB frequency [Hz] in
         ``df.attrs["anti_alias_cutoff_hz"]``, the mesh angle and the speed profile's parameters in
-        ``df.attrs["mesh_angle"]`` and ``df.attrs["speed_profile"]``.
+        ``df.attrs["mesh_angle"]`` and ``df.attrs["speed_profile"]``, the load's and the speed
+        loop's in ``df.attrs["load_torque"]`` and ``df.attrs["drive"]`` (f_c [Hz], K_p, K_i).
 
     Raises
     ------
@@ -287,7 +344,8 @@ def simulate(
         raise ParameterError(f"system must be a gearlib.core.parameters.System, got {type(system).__name__}")
     check_operating_point(input_torque_Nm, speed_rpm, duration_s, fs_hz, transient_s, step_safety)
     _check_tables(stiffness_N_per_m, static_error_m)
-    _channel_codes(channels)
+    _channel_codes(_kernel_channels(channels))
+    check_drive_and_load(load, speed_loop_bandwidth_hz, fs_hz)
     sensor = SensorPath() if sensor is None else sensor
     if sensor.housing:
         if not anti_alias:
@@ -295,12 +353,14 @@ def simulate(
                                  "ahead of the anti-alias filter; allowed: True")
         check_resonances(sensor.housing.resonances, fs_hz, transient_s)
     model = build_model(system, stiffness_N_per_m, input_torque_Nm, speed_rpm, static_error_m,
-                        table_revolutions=table_revolutions, mesh_angle=mesh_angle)
+                        table_revolutions=table_revolutions, mesh_angle=mesh_angle, load=load,
+                        speed_loop_bandwidth_hz=speed_loop_bandwidth_hz)
     skip = round(transient_s * fs_hz)
     n_out = round(duration_s * fs_hz)
     channels = tuple(channels)
+    kernel = _kernel_channels(channels)
     # the tacho reads the angle of its station, recorded as one more channel
-    recorded = channels + ((f"disp_{TACHO_DOF}",) if sensor.tachometer else ())
+    recorded = kernel + ((f"disp_{TACHO_DOF}",) if sensor.tachometer else ())
     if anti_alias:
         dt, decim = step_for_output(model, fs_hz * OVERSAMPLE, dt_s, step_safety)
         check_speed(model, dt)
@@ -309,16 +369,29 @@ def simulate(
         dt, decim = step_for_output(model, fs_hz, dt_s, step_safety)
         check_speed(model, dt)
         out, _ = integrate(model, model.static_state(), dt, decim, skip, n_out, recorded, progress)
-    df = pd.DataFrame(out[:, :len(channels)], columns=list(channels))
+    asked = [c for c in channels if c not in DRIVE_CHANNELS]
+    df = pd.DataFrame(out[:, :len(asked)], columns=asked)
     time_s = (skip + np.arange(n_out)) / fs_hz
+    drive_values = {
+        "speed_rpm_actual": lambda: model.speed_profile.speed_rpm(time_s)
+        + 60.0 / (2.0 * np.pi) * out[:, kernel.index(_SPEED_SOURCE, len(asked))],
+        "load_torque_Nm": lambda: model.load.torque_Nm(time_s, load_torque_Nm(input_torque_Nm, system.gears)),
+    }
+    for i, c in enumerate(channels):  # in the requested order
+        if c in DRIVE_CHANNELS:
+            df.insert(i, c, drive_values[c]())
     if sensor.housing:
         df["acc_housing"] = out[:, -1]
     if sensor.tachometer:
-        df["tacho"] = tacho_voltage(model.speed_profile.angle_rad(time_s) + out[:, len(channels)])
+        df["tacho"] = tacho_voltage(model.speed_profile.angle_rad(time_s) + out[:, len(kernel)])
     df.insert(0, "time_s", time_s)
     df.attrs["dt_s"] = dt
     df.attrs["mesh_angle"] = mesh_angle
     df.attrs["speed_profile"] = dict(model.speed_profile.parameters)
+    df.attrs["load_torque"] = dict(model.load.parameters)
+    df.attrs["drive"] = {"speed_loop_bandwidth_hz": float(speed_loop_bandwidth_hz),
+                         "proportional_N_m_s_per_rad": model.drive_damping,
+                         "integral_N_m_per_rad": model.drive_stiffness}
     df.attrs["anti_alias_cutoff_hz"] = ANTI_ALIAS_CUTOFF * fs_hz if anti_alias else None
     return df
 

@@ -104,10 +104,10 @@ def step_for_output(model: Model, fs_hz: float, dt_s: float | None, step_safety:
 
 def table_period_steps(model: Model, dt: float) -> int:
     """Steps of ``dt`` in one period of the model's mesh tables, or 0 if that is not a whole number
-    (to a relative 1e-9) or the speed varies: where it is, the engine looks the mesh up at each
+    (to a relative 1e-9) or the speed or the load varies: where it is, the engine looks the mesh up at each
     step's phase in the period, so a steady-state response repeats exactly
     (:func:`gearlib.dynamics._kernels.rk4_run`)."""
-    if not model.speed_profile.is_constant:
+    if not (model.speed_profile.is_constant and model.load.is_constant):
         return 0
     steps = model.stiffness_table.size / (model.table_rate * dt)
     whole = round(steps)

@@ -263,7 +263,8 @@ def simulate_specimen(
     Raises
     ------
     ParameterError
-        A ``simulation.speed_profile`` other than constant (before any work).
+        A ``simulation.speed_profile`` or ``simulation.load_torque`` other than constant, or the
+        drive's speed loop on (before any work).
     gearlib.dynamics.simulate.SimulationDiverged
         If the integration blows up.
     """
@@ -272,6 +273,10 @@ def simulate_specimen(
         raise ParameterError(f"simulation.speed_profile.kind = {sim['speed_profile']['kind']!r}: the dataset's runs are "
                              "at the grid's constant speeds (profiles as operating points are not built); allowed: "
                              "constant")
+    if sim["load_torque"]["kind"] != "constant" or config["drive"]["speed_loop_bandwidth_hz"] != 0.0:
+        raise ParameterError(f"simulation.load_torque.kind = {sim['load_torque']['kind']!r}, drive.speed_loop_bandwidth_hz = "
+                             f"{config['drive']['speed_loop_bandwidth_hz']!r} Hz: the dataset's runs are at the grid's "
+                             "constant loads with the ideal drive; allowed: constant, 0 Hz")
     faulted = run_fault(crack_depth_mm, fault)
     if baseline and faulted["fault"] != HEALTHY:
         raise ParameterError(f"a baseline record is healthy: it has crack_depth_mm = {crack_depth_mm!r} and fault "

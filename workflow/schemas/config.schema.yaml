@@ -218,6 +218,24 @@ properties:
                          description: "sinusoidal: its frequency [Hz]"}
           file: {type: [string, "null"],
                  description: "table: a CSV file with columns time_s [s] and speed_rpm [rpm]"}
+      load_torque:
+        type: object
+        additionalProperties: false
+        description: "the load torque T_e(t) = T_e0 (1 + r(t)) on the gear shaft"
+        properties:
+          kind: {enum: [constant, random]}
+          rms_fraction: {type: [number, "null"], minimum: 0, maximum: 0.225,
+                         description: "random: rms of r, a fraction of the mean load T_e0 [1]"}
+          bandwidth_hz: {type: [number, "null"], exclusiveMinimum: 0, maximum: 100000,
+                         description: "random: edge of r's flat power spectral density [Hz]"}
+
+  drive:
+    type: object
+    additionalProperties: false
+    description: "the drive's speed loop (gearlib.dynamics.drive)"
+    properties:
+      speed_loop_bandwidth_hz: {type: number, minimum: 0, maximum: 50,
+                                description: "crossover f_c of the PI speed loop [Hz]; 0 is the ideal drive"}
 
   grid:
     type: object
