@@ -29,6 +29,6 @@ def test_kernel_benchmark_times_every_variant_on_the_same_steps():
     timed over the same steps and its ratio is its time over the nominal kernel's."""
     result = bench.run_kernel_benchmark(span_s=0.001, repeats=1)
     assert result["steps"] == 20 * 8 * 9  # 1 ms at 8 x 20 kHz, 9 steps a sample
-    for name in ("actual", "ramp", "sinusoidal"):
+    for name in ("actual", "ramp", "sinusoidal", "random_load"):
         assert result[f"{name}_ratio"] == result[f"{name}_cpu_s"] / result["nominal_cpu_s"] > 0
     assert "nominal kernel's time" in bench.format_kernel_benchmark(result)

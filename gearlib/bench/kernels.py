@@ -11,7 +11,11 @@ default step and the default signal channels. The variants:
 ``actual``
     the angle-indexed kernel (``rk4_run_angle``) at the pinion's actual angle, constant speed;
 ``ramp``, ``sinusoidal``
-    the same with the speed rising 1000 -> 1500 rpm over the span, or fluctuating by 10 % at 50 Hz.
+    the same with the speed rising 1000 -> 1500 rpm over the span, or fluctuating by 10 % at 50 Hz;
+``random_load``
+    the angle-indexed kernel at the nominal angle and constant speed with a random load torque
+    (rms 10 % of T_e0, bandwidth 50 Hz, :mod:`gearlib.dynamics.load_torque`) held by a 20 Hz speed
+    loop (:mod:`gearlib.dynamics.drive`): the load table's look-up and the loop's torque at every stage.
 
 They run interleaved, ``repeats`` rounds of every variant in turn after a warm-up, and the best
 CPU time of each counts, so a load that comes and goes on a shared machine slows rounds rather
@@ -28,13 +32,14 @@ import numpy as np
 
 from gearlib.core.channels import DEFAULT_CHANNELS
 from gearlib.core.parameters import System, load_config
-from gearlib.dynamics import speed_profile
+from gearlib.core.seeds import load_seed
+from gearlib.dynamics import load_torque, speed_profile
 from gearlib.dynamics.model import build_model
 from gearlib.dynamics.simulate import OVERSAMPLE, integrate
 from gearlib.dynamics.step import step_for_output
 from gearlib.physics.stiffness_table import stiffness_table_from_config
 
-VARIANTS = ("nominal", "actual", "ramp", "sinusoidal")
+VARIANTS = ("nominal", "actual", "ramp", "sinusoidal", "random_load")
 
 
 def _models(system: System, stiffness: np.ndarray, span_s: float) -> dict:
@@ -45,8 +50,11 @@ def _models(system: System, stiffness: np.ndarray, span_s: float) -> dict:
         "ramp": speed_profile.ramp(speed, 1.5 * speed, 0.0, span_s),
         "sinusoidal": speed_profile.sinusoidal(speed, 0.1 * speed, 50.0),
     }
-    return {name: build_model(system, stiffness, torque, profile, mesh_angle="nominal" if name == "nominal" else "actual")
-            for name, profile in profiles.items()}
+    models = {name: build_model(system, stiffness, torque, profile, mesh_angle="nominal" if name == "nominal" else "actual")
+              for name, profile in profiles.items()}
+    load = load_torque.random(0.1, 50.0, span_s + 1.0 / 50.0, load_seed(0, 0.0, torque, speed))
+    models["random_load"] = build_model(system, stiffness, torque, speed, load=load, speed_loop_bandwidth_hz=20.0)
+    return models
 
 
 def run_kernel_benchmark(span_s: float = 0.05, fs_hz: float = 20000.0, repeats: int = 9) -> dict:
@@ -102,6 +110,6 @@ def format_kernel_benchmark(result: dict) -> str:
              f"{r['load_average_start']:.1f} -> {r['load_average_end']:.1f})"]
     for name in VARIANTS:
         ratio = "" if name == "nominal" else f": {r[f'{name}_ratio']:.3f} x the nominal kernel's time"
-        lines.append(f"  {name:<10} {r[f'{name}_cpu_s'] * 1e3:7.2f} ms = {r[f'{name}_steps_per_s'] / 1e6:.2f} M steps/s"
+        lines.append(f"  {name:<11} {r[f'{name}_cpu_s'] * 1e3:7.2f} ms = {r[f'{name}_steps_per_s'] / 1e6:.2f} M steps/s"
                      + ratio)
     return "\n".join(lines)
