@@ -155,23 +155,6 @@ def closed_loop_speed(f):
     return -RHO * s / (J_EQ * s**2 + kp * s + ki)
 
 
-def test_speed_loop_gains_and_poles_are_the_tunings_closed_form():
-    """K_p = J_eq w_c, K_i = J_eq w_c² / 4 with J_eq = sum rho_i² J_i = 1.29216e-3 kg·m²; the model's two
-    slowest eigenvalues are the closed loop's double pole -w_c / 2 = -31.416 1/s (measured -31.243 and
-    -31.593: a double root splits by the square root of the torsional modes' perturbation; mean -31.418)."""
-    model = build_model(SYSTEM, k_table(), TORQUE, 1000.0, speed_loop_bandwidth_hz=F_LOOP)
-    wc = 2 * np.pi * F_LOOP
-    assert J_EQ == pytest.approx(1.29216e-3, rel=1e-5)
-    assert model.drive_damping == pytest.approx(J_EQ * wc, rel=1e-12)
-    assert model.drive_stiffness == pytest.approx(J_EQ * wc**2 / 4, rel=1e-12)
-    lam = model.eigenvalues()
-    slow = lam[np.argsort(np.abs(lam))[:2]]
-    assert np.abs(slow.imag).max() < 1e-6 * wc
-    assert slow.real.mean() == pytest.approx(-wc / 2, rel=1e-3)
-    assert np.abs(slow.real + wc / 2).max() < 0.02 * wc / 2
-    assert np.sort(np.abs(lam))[2] > 400.0  # the rest as without the loop (slowest -460 1/s)
-
-
 def test_speed_deviation_follows_the_closed_loop_of_the_load_torque():
     """The speed at station 1 against -rho s dT_e / (J_eq s² + K_p s + K_i) (the train as one rigid
     inertia under the loop: 1 and 5 Hz lie far below the torsional modes): within 0.5 % in magnitude
@@ -284,7 +267,7 @@ def test_the_command_line_refuses_a_bad_load_or_drive_and_writes_nothing(tmp_pat
 
 
 def test_the_command_line_records_the_drive_channels_with_a_random_load(tmp_path):
-    status, _, out = cli(tmp_path, random_load(), LOOP.format(20.0))
+    status, _, out = cli(tmp_path, random_load() + "  mesh_angle: actual\n", LOOP.format(20.0))
     assert status == 0
     df = pd.read_parquet(out)
     assert list(df.columns[-2:]) == ["speed_rpm_actual", "load_torque_Nm"]

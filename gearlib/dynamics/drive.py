@@ -15,8 +15,9 @@ applied at once).
 Tuning
     The plant seen by the loop below the torsional modes is the train's rigid-body inertia
     referred to the pinion shaft, 1 / (J_eq s). The gains follow the symmetric optimum
-    (Kessler 1958; Schröder, *Elektrische Antriebe - Regelung von Antriebssystemen*, ch. 3) for a
-    crossover angular frequency omega_c = 2 pi f_c and a = 4::
+    (C. Kessler, "Das symmetrische Optimum", Regelungstechnik 6, 1958; D. Schröder, *Elektrische
+    Antriebe - Regelung von Antriebssystemen*, Springer) for a crossover angular frequency
+    omega_c = 2 pi f_c and a = 4, the plant's small lag taken as zero::
 
         K_p = J_eq omega_c,    K_i = K_p omega_c / a = J_eq omega_c² / 4,
 

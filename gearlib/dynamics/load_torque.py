@@ -28,6 +28,11 @@ Not unloading the mesh
     (`ParameterError` naming ``rms_fraction``, its range and the seed). A load that fluctuates
     also needs the drive's speed loop (:mod:`gearlib.dynamics.drive`), and a bandwidth the
     output rate resolves; :func:`gearlib.dynamics.simulate.check_drive_and_load` checks both.
+
+The speed it lets through
+    The paper's train is light (J_eq = 1.29e-3 kg·m², no motor rotor), so a load of a few per
+    cent turns the pinion radians off its nominal angle Phi(t) (README: the load's figures);
+    ``mesh_angle = "actual"`` then reads the mesh where the pinion is.
 """
 
 from __future__ import annotations
