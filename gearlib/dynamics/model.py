@@ -464,8 +464,9 @@ def to_dimensionless(model: Model) -> tuple[Model, DimensionlessScales]:
         The scales that map its states and outputs back to SI.
     """
     if model.uses_angle_kernel:
-        raise ParameterError(f"the dimensionless form is of the constant-speed model at the nominal angle, not of "
-                             f"mesh_angle = {model.mesh_angle!r} with a {model.speed_profile.kind} speed")
+        raise ParameterError(f"the dimensionless form is of the constant-speed model at the nominal angle with the "
+                             f"ideal drive, not of mesh_angle = {model.mesh_angle!r} with a {model.speed_profile.kind} "
+                             f"speed, a {model.load.kind} load and a speed loop of K_p = {model.drive_damping:g} N·m·s/rad")
     if model.half_backlash <= 0.0:
         raise ParameterError("backlash_m = 0 leaves the dimensionless form undefined: allowed range (0, 0.001] m")
     m2, m5 = model.mass[_Y[2]], model.mass[_Y[5]]
