@@ -5,7 +5,8 @@ A specimen's draws come from a :class:`numpy.random.SeedSequence` of the configu
 (:func:`specimen_seed`); a run's from ``seed``, a stream tag, the grid point's values (in µm,
 mN·m and mrpm, not its position in the grid, so adding a grid value leaves the other runs' draws
 unchanged) and the specimen index (:func:`run_seed`); a run with a tooth fault of the ``faults`` section
-adds its case (:func:`case_key`). No seed depends on the dataset variant.
+adds its case (:func:`case_key`), a run at a profile point of ``grid.profiles`` its profile
+(:func:`profile_key`). No seed depends on the dataset variant.
 """
 
 from __future__ import annotations
@@ -29,6 +30,9 @@ a run of its own, recorded before the monitored history, not a copy of the q = 0
 CASE_KEY = 2
 """Extra seed-key element of a run with a tooth fault of the ``faults`` section (:func:`case_key`), before
 the case's own: its crack depth is 0, and its draws must not repeat those of the healthy run."""
+PROFILE_KEY = 3
+"""Extra seed-key element of a run at a profile point of ``grid.profiles`` (:func:`profile_key`), before the
+point's own: its ``speed_rpm`` is the profile's n(0), which may be a constant point's speed."""
 SHAFT_PART, ERRORS_PART = 0, 1
 """The parts of a specimen drawn from separate streams: shaft/bearing scatter, gear errors (so a
 variant's error model, however many numbers it draws, leaves the scatter unchanged)."""
@@ -43,6 +47,12 @@ def case_key(case: str | None) -> tuple[int, ...]:
     """Extra seed-key elements of a run's fault case (a :class:`gearlib.physics.faults.FaultCase` name,
     ``tip_chip_0.6mm``): none for the healthy and pitch-crack runs, whose draws stay those of their grid point."""
     return () if case is None else (CASE_KEY, zlib.crc32(case.encode()))
+
+
+def profile_key(profile: str | None) -> tuple[int, ...]:
+    """Extra seed-key elements of a run's profile point (its ``grid.profiles`` name, ``ramp``): none for a
+    constant-speed run (``None``), whose draws stay those of its grid point."""
+    return () if profile is None else (PROFILE_KEY, zlib.crc32(profile.encode()))
 
 
 def run_seed(
@@ -91,9 +101,11 @@ def specimen_seed(seed: int, specimen: int, part: int) -> np.random.SeedSequence
 
 def noise_rng(seed: int, run: dict[str, Any], channel: str, level_value: float) -> np.random.Generator:
     """The random generator of one run's, channel's and noise level's sensor noise (a baseline
-    record's own, :data:`BASELINE_KEY`; a fault case's own, :func:`case_key` of ``run["case"]``)."""
+    record's own, :data:`BASELINE_KEY`; a fault case's own, :func:`case_key` of ``run["case"]``; a
+    profile point's own, :func:`profile_key` of ``run["profile"]``)."""
     return np.random.default_rng(run_seed(
         seed, NOISE_STREAM, run["crack_depth_mm"], run["input_torque_Nm"], run["speed_rpm"],
         run["specimen"], zlib.crc32(channel.encode()), zlib.crc32(repr(float(level_value)).encode()),
         *((BASELINE_KEY,) if run.get("baseline") else ()), *case_key(run.get("case")),
+        *profile_key(run.get("profile")),
     ))

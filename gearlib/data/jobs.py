@@ -19,37 +19,55 @@ from gearlib.core.channels import channel_unit
 from gearlib.core.io import read_metadata, read_units, write_parquet
 from gearlib.data.runs import baseline_id, baseline_record, read_record, run_id, write_run_tables
 from gearlib.data.schema import baseline_record_units
+from gearlib.dynamics.profile_points import ProfilePoint, transient_end_s
 from gearlib.dynamics.simulate import SimulationDiverged
 from gearlib.dynamics.variation import simulate_runs
 from gearlib.physics.faults import FaultCase
 from gearlib.sensors.path import sensor_config
-from gearlib.signals.windows import record_spans_s
+from gearlib.signals.windows import profile_record_s, record_spans_s
 
 
-def job_runs(simulation_config: dict[str, Any], crack_depth_mm: float, runs: Sequence[tuple[float, float, int]],
+def job_runs(simulation_config: dict[str, Any], crack_depth_mm: float, runs: Sequence[tuple],
              baseline: bool = False) -> list[tuple]:
-    """The :func:`gearlib.dynamics.variation.simulate_runs` arguments of ``runs`` (T_p, speed, specimen) at
-    ``crack_depth_mm``: each records ``features.record_revolutions`` and integrates at least its
-    published windows (:func:`gearlib.signals.windows.record_spans_s`), repeating the period beyond."""
-    fs = simulation_config["simulation"]["fs_hz"]
+    """The :func:`gearlib.dynamics.variation.simulate_runs` arguments of ``runs`` (T_p, speed, specimen, and
+    for a profile point its :meth:`gearlib.dynamics.profile_points.ProfilePoint.to_dict`) at ``crack_depth_mm``:
+    each records ``features.record_revolutions``; at constant speed it integrates at least its published
+    windows (:func:`gearlib.signals.windows.record_spans_s`), repeating the period beyond; at a profile
+    point its whole record (:func:`gearlib.signals.windows.profile_record_s`)."""
+    sim, features = simulation_config["simulation"], simulation_config["features"]
+    fs = sim["fs_hz"]
     tacho = sensor_config(simulation_config).tachometer
     out = []
-    for T, n, r in runs:
-        record_s, windows_s = record_spans_s(fs, float(n), simulation_config["features"], tacho)
+    for T, n, r, *point in runs:
+        if point:
+            profile = ProfilePoint.from_dict(point[0])
+            speed = profile.speed_profile()
+            record_s = profile_record_s(speed, transient_end_s(speed, sim["transient_s"]),
+                                        features["record_revolutions"], fs)
+            out.append((crack_depth_mm, float(T), float(n), int(r), record_s, baseline, None, profile))
+            continue
+        record_s, windows_s = record_spans_s(fs, float(n), features, tacho)
         out.append((crack_depth_mm, float(T), float(n), int(r), record_s, baseline, windows_s))
     return out
 
 
+def _run_name(variant: str, run: tuple, baseline: bool, fault: FaultCase | None) -> str:
+    """The run id of a :func:`job_runs` entry."""
+    profile = run[7].name if len(run) > 7 else None
+    if baseline:
+        return baseline_id(variant, *run[1:4], profile=profile)
+    return run_id(variant, *run[:4], fault.name if fault is not None else None, profile=profile)
+
+
 def _simulated(simulation_config: dict[str, Any], stiffness_table: pd.DataFrame, crack_depth_mm: float,
-               runs: Sequence[tuple[float, float, int]], signal_paths: Sequence[str | Path], threads: int,
+               runs: Sequence[tuple], signal_paths: Sequence[str | Path], threads: int,
                baseline: bool = False, fault: FaultCase | None = None):
     """Simulate ``runs`` (T_p, speed, specimen) and write each signals file: yields ``(run id, path)``."""
     full = job_runs(simulation_config, crack_depth_mm, runs, baseline)
     results = simulate_runs(simulation_config, stiffness_table, full, threads, fault)
     variant = simulation_config["variant"]
     for run, signals_path in zip(full, signal_paths, strict=True):
-        rid = (baseline_id(variant, *run[1:4]) if baseline
-               else run_id(variant, *run[:4], fault.name if fault is not None else None))
+        rid = _run_name(variant, run, baseline, fault)
         try:
             signals, metadata = next(results)
         except SimulationDiverged as err:
@@ -59,7 +77,7 @@ def _simulated(simulation_config: dict[str, Any], stiffness_table: pd.DataFrame,
 
 
 def write_runs(simulation_config: dict[str, Any], features_config: dict[str, Any], stiffness_table: pd.DataFrame,
-               crack_depth_mm: float, runs: Sequence[tuple[float, float, int]], signal_paths: Sequence[str | Path],
+               crack_depth_mm: float, runs: Sequence[tuple], signal_paths: Sequence[str | Path],
                feature_paths: Sequence[str | Path], window_paths: Sequence[str | Path],
                record_paths: Sequence[str | Path], threads: int = 1,
                baseline_paths: Sequence[str | Path] | None = None, fault: FaultCase | None = None):
@@ -80,8 +98,10 @@ def write_runs(simulation_config: dict[str, Any], features_config: dict[str, Any
         ``gear_pair``, ``seed``, ``features`` and ``dataset.window_dtype``.
     stiffness_table : DataFrame
         Mesh stiffness over one pinion revolution at ``crack_depth_mm`` [mm] (of the ``fault``, with one).
-    runs : sequence of (float, float, int)
-        Nominal input torque T_p [N·m], speed [rpm] and specimen of each run.
+    runs : sequence of tuple
+        Nominal input torque T_p [N·m], speed [rpm] and specimen of each run, and at a profile point of
+        ``grid.profiles`` the point (:meth:`gearlib.dynamics.profile_points.ProfilePoint.to_dict`;
+        its speed is the point's n(0)).
     signal_paths, feature_paths, window_paths, record_paths : sequence of path
         The four files of each run, in the order of ``runs``.
     threads : int
@@ -115,7 +135,7 @@ def write_runs(simulation_config: dict[str, Any], features_config: dict[str, Any
 
 
 def write_baselines(simulation_config: dict[str, Any], features_config: dict[str, Any], stiffness_table: pd.DataFrame,
-                    runs: Sequence[tuple[float, float, int]], signal_paths: Sequence[str | Path],
+                    runs: Sequence[tuple], signal_paths: Sequence[str | Path],
                     record_paths: Sequence[str | Path], threads: int = 1):
     """Simulate the baseline record of each specimen and operating point, and write its signals
     and its :func:`gearlib.data.runs.baseline_record`.

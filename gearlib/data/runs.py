@@ -21,6 +21,7 @@ import pandas as pd
 from gearlib.core.io import read_metadata, read_units, write_parquet
 from gearlib.core.parameters import ParameterError
 from gearlib.data.schema import WINDOW_UNITS, feature_units, record_units, window_write_options
+from gearlib.dynamics.profile_points import CONSTANT, ProfilePoint, revolution_times_s
 from gearlib.dynamics.record import full_record
 from gearlib.physics.faults import FAULT_CLASSES, HEALTHY, PITCH_CRACK, FaultCase, run_fault
 from gearlib.signals.adc import clipped_quantise, quantise
@@ -30,30 +31,43 @@ from gearlib.signals.noise import add_sensor_noise, noise_model
 from gearlib.signals.records import average_ladder, averaged_baseline, averaged_features, reference_at
 from gearlib.sensors.path import sensor_config
 from gearlib.signals.tacho_pulses import pulse_times_s
-from gearlib.signals.windows import hunting_phase, tacho_windows, window_starts
+from gearlib.signals.windows import hunting_phase, tacho_windows, window_speed_rpm, window_starts
 
 
 def run_id(variant: str, crack_depth_mm: float, input_torque_Nm: float, speed_rpm: float, specimen: int,
-           case: str | None = None) -> str:
+           case: str | None = None, profile: str | None = None) -> str:
     """Identifier of a run, e.g. ``realistic-q0.3-T40.0-n1000.0-s2``; a run of a fault ``case`` of the
     ``faults`` section (its :class:`gearlib.physics.faults.FaultCase` name) in place of the crack depth,
-    ``realistic-tip_chip_0.6mm-T40.0-n1000.0-s2``."""
+    ``realistic-tip_chip_0.6mm-T40.0-n1000.0-s2``; a run at the profile point ``profile`` of
+    ``grid.profiles`` its name in place of the speed, ``realistic-q0.3-T40.0-ramp-s2``."""
     fault = case if case is not None else f"q{crack_depth_mm}"
-    return f"{variant}-{fault}-T{input_torque_Nm}-n{speed_rpm}-s{int(specimen)}"
+    return f"{variant}-{fault}-T{input_torque_Nm}-{_speed_part(speed_rpm, profile)}-s{int(specimen)}"
 
 
-def baseline_id(variant: str, input_torque_Nm: float, speed_rpm: float, specimen: int) -> str:
-    """Identifier of a baseline record, e.g. ``realistic-baseline-T40.0-n1000.0-s2``."""
-    return f"{variant}-baseline-T{input_torque_Nm}-n{speed_rpm}-s{int(specimen)}"
+def baseline_id(variant: str, input_torque_Nm: float, speed_rpm: float, specimen: int,
+                profile: str | None = None) -> str:
+    """Identifier of a baseline record, e.g. ``realistic-baseline-T40.0-n1000.0-s2`` (at a profile point
+    ``realistic-baseline-T40.0-ramp-s2``)."""
+    return f"{variant}-baseline-T{input_torque_Nm}-{_speed_part(speed_rpm, profile)}-s{int(specimen)}"
+
+
+def _speed_part(speed_rpm: float, profile: str | None) -> str:
+    return f"n{speed_rpm}" if profile is None else profile
 
 
 def run_key(run: dict[str, Any]) -> str:
-    """:func:`run_id` of a run's metadata (``variant``, grid point, ``specimen``, its fault ``case`` if
-    any), or :func:`baseline_id` for a baseline record (``baseline: true``)."""
+    """:func:`run_id` of a run's metadata (``variant``, grid point, ``specimen``, its fault ``case`` and
+    ``profile`` if any), or :func:`baseline_id` for a baseline record (``baseline: true``)."""
     if run.get("baseline"):
-        return baseline_id(run["variant"], run["input_torque_Nm"], run["speed_rpm"], run["specimen"])
+        return baseline_id(run["variant"], run["input_torque_Nm"], run["speed_rpm"], run["specimen"],
+                           run.get("profile"))
     return run_id(run["variant"], run["crack_depth_mm"], run["input_torque_Nm"], run["speed_rpm"], run["specimen"],
-                  run.get("case"))
+                  run.get("case"), run.get("profile"))
+
+
+def profile_of(run: dict[str, Any]) -> str:
+    """A run's ``profile``: its profile point's name, or ``constant`` (:data:`gearlib.dynamics.profile_points.CONSTANT`)."""
+    return str(run.get("profile", CONSTANT))
 
 
 def fault_of(run: dict[str, Any]) -> dict[str, Any]:
@@ -104,9 +118,11 @@ def _noisy_record(signals: pd.DataFrame, run: dict[str, Any], config: dict[str, 
     record-level averages, and each noise level's and channel's noisy record.
 
     Returns ``(windows, ladder, pulses, noisy)``: the windows' ``(starts, stops, pulses)`` (from
-    tacho pulse to tacho pulse, else at the exact revolution boundaries of the constant speed), the
-    averaged revolutions N (:func:`gearlib.signals.records.average_ladder`), the record's tacho pulse
-    times (or ``None``), and an iterator of ``(noise_level, channel, noisy record, clipped)`` at
+    tacho pulse to tacho pulse, else at the exact revolution boundaries of the constant speed, or
+    at a profile point from pulse to pulse of an ideal encoder on the nominal angle,
+    :func:`gearlib.dynamics.profile_points.revolution_times_s`), the
+    averaged revolutions N (:func:`gearlib.signals.records.average_ladder`), the record's tacho (or
+    ideal encoder) pulse times (or ``None``), and an iterator of ``(noise_level, channel, noisy record, clipped)`` at
     the stored precision (``dataset.window_dtype``; the windows' span only, for a channel not in
     ``features.record_channels``), ``clipped`` marking the samples the converter held at its rails
     (``sensor.adc.overrange: clip``; none clipped otherwise). An SNR's noise is set by the span the published windows cover
@@ -119,8 +135,9 @@ def _noisy_record(signals: pd.DataFrame, run: dict[str, Any], config: dict[str, 
     sensor = sensor_config(config)
     channels = [c for c in signals.columns if c not in ("time_s", "tacho")] if channels is None else list(channels)
     revolutions, count = feat_cfg["revolutions_per_window"], feat_cfg["windows_per_run"]
-    if sensor.tachometer:
-        pulses = pulse_times_s(signals["tacho"].to_numpy(), fs)
+    if sensor.tachometer or "profile" in run:
+        pulses = (pulse_times_s(signals["tacho"].to_numpy(), fs) if sensor.tachometer
+                  else encoder_pulses_s(signals["time_s"].to_numpy(), run))
         windows = tacho_windows(pulses, len(signals), fs, revolutions, count)
     else:
         pulses = None
@@ -152,6 +169,14 @@ def _noisy_record(signals: pd.DataFrame, run: dict[str, Any], config: dict[str, 
     return windows, average_ladder(feat_cfg["record_revolutions"]), pulses, noisy()
 
 
+def encoder_pulses_s(time_s: np.ndarray, run: dict[str, Any]) -> np.ndarray:
+    """The pulses [s from the record's first sample] of an ideal once-per-revolution encoder on the nominal
+    angle of a profile run's record (``time_s`` [s] from the start of the integration): where Phi(t)
+    passes 2 pi k (:func:`gearlib.dynamics.profile_points.revolution_times_s`)."""
+    profile = ProfilePoint(run["profile"], run["profile_parameters"]).speed_profile()
+    return revolution_times_s(profile, float(time_s[0]), float(time_s[-1])) - float(time_s[0])
+
+
 def run_tables(signals: pd.DataFrame, run: dict[str, Any], config: dict[str, Any],
                channels: Sequence[str] | None = None,
                baseline: pd.DataFrame | None = None) -> tuple[pd.DataFrame, pd.DataFrame, pd.DataFrame]:
@@ -165,8 +190,9 @@ def run_tables(signals: pd.DataFrame, run: dict[str, Any], config: dict[str, Any
     run : dict
         ``variant``, ``crack_depth_mm``, ``input_torque_Nm`` (nominal), ``speed_rpm``, ``specimen`` and
         ``fs_hz`` [Hz] of the run; its ``fault``, ``severity`` and ``severity_unit``
-        (:func:`gearlib.physics.faults.run_fault`, that of the pitch crack where absent), and ``case`` for
-        a tooth fault of the ``faults`` section.
+        (:func:`gearlib.physics.faults.run_fault`, that of the pitch crack where absent), ``case`` for
+        a tooth fault of the ``faults`` section, and ``profile`` and ``profile_parameters`` at a profile
+        point of ``grid.profiles`` (``speed_rpm`` its n(0)).
     config : dict
         The configuration (``seed``, ``features``, ``sensor``, ``dataset.window_dtype``, ``gear_pair``).
     channels : sequence of str, optional
@@ -183,7 +209,10 @@ def run_tables(signals: pd.DataFrame, run: dict[str, Any], config: dict[str, Any
     features : DataFrame
         One row per window, channel and noise level: the key columns (but the labels, which
         depend on the whole grid and are added by :func:`gearlib.data.assembly.build_dataset`) and
-        every feature.
+        every feature. ``profile`` is ``constant`` or the profile point's name; ``window_speed_rpm``
+        is ``speed_rpm`` at constant speed, else the window's mean speed over its revolutions between
+        its pulses (:func:`gearlib.signals.windows.window_speed_rpm`), the speed the features' spectral
+        lines are read at.
     windows : DataFrame
         The same rows with the noisy window itself (``samples``, a list of ``dataset.window_dtype``
         values) and its position in the record.
@@ -209,7 +238,7 @@ def run_tables(signals: pd.DataFrame, run: dict[str, Any], config: dict[str, Any
     names = FEATURE_NAMES
     extra = {}
     if baseline is not None:
-        bid = baseline_id(run["variant"], run["input_torque_Nm"], speed, run["specimen"])
+        bid = baseline_id(run["variant"], run["input_torque_Nm"], speed, run["specimen"], run.get("profile"))
         found = set(baseline["run_id"])
         if found != {bid}:
             raise ParameterError(f"run {rid} needs the baseline record {bid}, got {sorted(found)}")
@@ -222,7 +251,7 @@ def run_tables(signals: pd.DataFrame, run: dict[str, Any], config: dict[str, Any
     feature_rows, window_rows, record_rows = [], [], []
     for level, channel, record, clipped in noisy:
         rest = {"variant": str(run["variant"]), **fault, "crack_depth_mm": float(run["crack_depth_mm"]),
-                "input_torque_Nm": float(run["input_torque_Nm"]), "speed_rpm": speed,
+                "input_torque_Nm": float(run["input_torque_Nm"]), "speed_rpm": speed, "profile": profile_of(run),
                 "specimen": int(run["specimen"]), "noise_level": level, "channel": channel}
         rows = groups[(level, channel)] if baseline is not None else []
         window_refs = [r for r in rows if r["kind"] == "window"]
@@ -232,9 +261,10 @@ def run_tables(signals: pd.DataFrame, run: dict[str, Any], config: dict[str, Any
                 phase = hunting_phase(w, config["features"]["revolutions_per_window"], z1, z2)
                 reference = baseline_reference(window_refs, [r["hunting_phase"] == phase for r in window_refs])
             window = record[start:end]
-            values = compute_features(window.astype(float), fs, speed, z1, z2, pulse_times_s=window_pulses,
+            at_speed = _window_speed(run, window_pulses, end - start, fs)
+            values = compute_features(window.astype(float), fs, at_speed, z1, z2, pulse_times_s=window_pulses,
                                       baseline=reference)
-            at_rails = {"adc_clipped_samples": int(np.count_nonzero(clipped[start:end]))}
+            at_rails = {"window_speed_rpm": at_speed, "adc_clipped_samples": int(np.count_nonzero(clipped[start:end]))}
             feature_rows.append({"run_id": rid, "window_id": w, **rest, **at_rails, **extra,
                                  **{name: float(values[name]) for name in names}})
             tacho = {} if window_pulses is None else {"tacho_pulses_s": window_pulses}
@@ -247,15 +277,23 @@ def run_tables(signals: pd.DataFrame, run: dict[str, Any], config: dict[str, Any
         if baseline is not None:
             references = {n: reference_at([r for r in rows if r["kind"] == "record" and r["revolutions_averaged"] == n])
                           for n in ladder}
+        varying = "profile" in run
         for n, (values, tsa) in averaged_features(record, fs, speed, z1, z2, ladder, record_pulses,
-                                                  references).items():
-            record_rows.append({"run_id": rid, **rest, "revolutions_averaged": n,
+                                                  references, varying).items():
+            at_speed = window_speed_rpm(record_pulses, record.size, fs, n) if varying else speed
+            record_rows.append({"run_id": rid, **rest, "revolutions_averaged": n, "window_speed_rpm": at_speed,
                                 "adc_clipped_samples": int(np.count_nonzero(clipped)), **extra,
                                 **{name: float(values[name]) for name in names}, "tsa": tsa.astype(dtype)})
     features = _typed(pd.DataFrame(feature_rows))
     windows = _typed(pd.DataFrame(window_rows))
     records = pd.DataFrame(record_rows).astype({"specimen": "int32", "revolutions_averaged": "int32"})
     return features, windows, records
+
+
+def _window_speed(run: dict[str, Any], pulses: np.ndarray | None, n_samples: int, fs_hz: float) -> float:
+    """The speed [rpm] a window's features read their spectral lines at: the run's ``speed_rpm`` at constant
+    speed (so that no value changes), its revolutions' mean between its pulses at a profile point."""
+    return window_speed_rpm(pulses, n_samples, fs_hz) if "profile" in run else float(run["speed_rpm"])
 
 
 def baseline_record(signals: pd.DataFrame, run: dict[str, Any], config: dict[str, Any],
@@ -286,13 +324,14 @@ def baseline_record(signals: pd.DataFrame, run: dict[str, Any], config: dict[str
         keys = {"run_id": run_key(run), "input_torque_Nm": float(run["input_torque_Nm"]), "speed_rpm": speed,
                 "specimen": int(run["specimen"]), "noise_level": level, "channel": channel}
         for w, (start, end, window_pulses) in enumerate(zip(starts, stops, pulses)):
-            values = baseline_window(record[start:end].astype(float), fs, speed, z1, z2, pulse_times_s=window_pulses)
+            at_speed = _window_speed(run, window_pulses, end - start, fs)
+            values = baseline_window(record[start:end].astype(float), fs, at_speed, z1, z2, pulse_times_s=window_pulses)
             rows.append({**keys, "kind": "window", "window_id": w, "revolutions_averaged": revolutions,
                          "hunting_phase": int(hunting_phase(w, revolutions, z1, z2)),
                          **values, "tsa": np.asarray(values["tsa"], dtype=np.float64)})
         if channel not in config["features"]["record_channels"]:
             continue
-        for n, values in averaged_baseline(record, fs, speed, z1, z2, ladder, record_pulses).items():
+        for n, values in averaged_baseline(record, fs, speed, z1, z2, ladder, record_pulses, "profile" in run).items():
             rows.append({**keys, "kind": "record", "window_id": 0, "revolutions_averaged": n, "hunting_phase": 0,
                          **values, "tsa": np.asarray(values["tsa"], dtype=np.float64)})
     return _typed(pd.DataFrame(rows)).astype({"revolutions_averaged": "int32"})

@@ -35,6 +35,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from scipy.optimize import brentq
 
 from gearlib.core.parameters import ParameterError, check_range
 from gearlib.dynamics import _kernels
@@ -117,6 +118,31 @@ class SpeedProfile:
     def speed_rpm(self, time_s) -> np.ndarray:
         """Nominal speed n(t) [rpm] at ``time_s`` [s]."""
         return self.states(time_s)[1] * 60.0 / (2.0 * math.pi)
+
+    def time_at_angle_s(self, angle_rad) -> np.ndarray:
+        """The first times t [s] at which Phi(t) reaches each of ``angle_rad`` [rad] (>= 0): Phi inverted.
+
+        Phi never decreases (no negative speed), so each root is bracketed and found by
+        :func:`scipy.optimize.brentq` to 1e-12 s.
+
+        Raises
+        ------
+        ParameterError
+            An angle the profile does not reach within the longest time it may describe (a speed
+            that falls to 0 for good).
+        """
+        angles = np.atleast_1d(np.asarray(angle_rad, dtype=float))
+        last = float(self.angle_rad(np.array([_MAX_S]))[0])
+        if angles.size and float(angles.max()) > last:
+            raise ParameterError(f"the {self.kind} speed profile {self.parameters} turns the pinion "
+                                 f"{last / (2 * math.pi):.6g} revolutions in {_MAX_S:g} s, fewer than the "
+                                 f"{float(angles.max()) / (2 * math.pi):.6g} a run needs (its speed falls to 0)")
+
+        def short_of(t, target):
+            return float(self.angle_rad(np.array([t]))[0]) - target
+
+        return np.array([0.0 if a <= 0.0 else brentq(short_of, 0.0, _MAX_S, args=(a,), xtol=1e-12)
+                         for a in angles])
 
 
 def rad_per_s(speed_rpm):

@@ -66,7 +66,9 @@ from typing import Any
 import numpy as np
 
 from gearlib.core.parameters import GearPair, ParameterError, Shaft, System, check_range
-from gearlib.core.seeds import BASELINE_KEY, ERRORS_PART, SHAFT_PART, TORQUE_STREAM, case_key, run_seed, specimen_seed
+from gearlib.core.seeds import (BASELINE_KEY, ERRORS_PART, SHAFT_PART, TORQUE_STREAM, case_key, profile_key, run_seed,
+                                specimen_seed)
+from gearlib.dynamics.profile_points import ProfilePoint, transient_end_s
 from gearlib.dynamics.record import simulate_record
 from gearlib.dynamics.signal_file import signal_metadata
 from gearlib.dynamics.simulate import simulate
@@ -174,14 +176,15 @@ def specimen_of(config: dict[str, Any], specimen: int) -> Specimen:
 
 
 def torque_factor(config: dict[str, Any], crack_depth_mm: float, input_torque_Nm: float, speed_rpm: float,
-                  specimen: int, baseline: bool = False, case: str | None = None) -> float:
+                  specimen: int, baseline: bool = False, case: str | None = None, profile: str | None = None) -> float:
     """Multiplier [-] of the nominal input torque of one run: ``exp(s_T z)``, z standard normal
     (a ``baseline`` run draws its own, :data:`BASELINE_KEY`; a run of fault ``case``, a
-    :class:`gearlib.physics.faults.FaultCase` name, its own, :func:`gearlib.core.seeds.case_key`)."""
+    :class:`gearlib.physics.faults.FaultCase` name, its own, :func:`gearlib.core.seeds.case_key`; a run at
+    the profile point named ``profile`` its own, :func:`gearlib.core.seeds.profile_key`)."""
     s_T = check_range("torque_scatter_rel", config["specimens"]["torque_scatter_rel"], 0.0, 0.2)
     rng = np.random.default_rng(run_seed(config["seed"], TORQUE_STREAM, crack_depth_mm, input_torque_Nm,
                                          speed_rpm, specimen, *((BASELINE_KEY,) if baseline else ()),
-                                         *case_key(case)))
+                                         *case_key(case), *profile_key(profile)))
     return float(math.exp(s_T * rng.standard_normal()))
 
 
@@ -214,6 +217,7 @@ def simulate_specimen(
     duration_s: float,
     baseline: bool = False,
     integrate_s: float | None = None,
+    profile: ProfilePoint | None = None,
     fault: FaultCase | None = None,
 ):
     """Simulate one run: a specimen at a grid point, with its drawn torque.
@@ -240,6 +244,13 @@ def simulate_specimen(
         ``simulation.periodic_rtol``): the signals then hold the integrated part, and the
         metadata's ``record`` says how :func:`gearlib.dynamics.record.full_record` extends it.
         Default: integrate ``duration_s`` in full.
+    profile : ProfilePoint, optional
+        The run's profile point of ``grid.profiles`` (:mod:`gearlib.dynamics.profile_points`): the drive
+        follows its n(t) from n(0) = ``speed_rpm`` (which must be the point's), the transient ends at
+        the first whole revolution of the nominal angle after ``simulation.transient_s``
+        (:func:`gearlib.dynamics.profile_points.transient_end_s`), the record is integrated in full
+        (``integrate_s`` is not used), and the run has torque and noise draws of its own
+        (:func:`gearlib.core.seeds.profile_key`).
     fault : FaultCase, optional
         The run's tooth fault of the ``faults`` section (``crack_depth_mm`` must then be 0, and
         ``stiffness_table`` is the case's, :func:`gearlib.physics.faults.fault_stiffness_table`): its
@@ -252,7 +263,8 @@ def simulate_specimen(
     metadata : dict
         The signal-file metadata keys of the contract, the run (variant, grid point, specimen,
         its ``fault``, ``severity`` and ``severity_unit``, :func:`gearlib.physics.faults.run_fault`;
-        for a fault case also its ``case`` name and ``fault_parameters``) and the drawn variation
+        for a fault case also its ``case`` name and ``fault_parameters``; at a profile point its
+        ``profile`` name and ``profile_parameters``) and the drawn variation
         (the specimen's draws and the run's torque factor).
 
     Notes
@@ -263,34 +275,45 @@ def simulate_specimen(
     Raises
     ------
     ParameterError
-        A ``simulation.speed_profile`` other than constant (before any work).
+        A ``simulation.speed_profile`` other than constant (a profile is a point of ``grid.profiles``), a
+        bad profile point, or a ``speed_rpm`` that is not its n(0) (before any work).
     gearlib.dynamics.simulate.SimulationDiverged
         If the integration blows up.
     """
     sim = config["simulation"]
     if sim["speed_profile"]["kind"] != "constant":
-        raise ParameterError(f"simulation.speed_profile.kind = {sim['speed_profile']['kind']!r}: the dataset's runs are "
-                             "at the grid's constant speeds (profiles as operating points are not built); allowed: "
-                             "constant")
+        raise ParameterError(f"simulation.speed_profile.kind = {sim['speed_profile']['kind']!r}: a dataset run's speed "
+                             "is a point of grid.speed_rpm or a profile point of grid.profiles; allowed: constant")
+    speed = profile.speed_profile() if profile is not None else speed_rpm
+    if profile is not None and profile.speed_rpm != speed_rpm:
+        raise ParameterError(f"speed_rpm = {speed_rpm!r} rpm: a run at profile point {profile.name!r} starts at its "
+                             f"{profile.prefix}speed_rpm = {profile.speed_rpm!r} rpm")
     faulted = run_fault(crack_depth_mm, fault)
     if baseline and faulted["fault"] != HEALTHY:
         raise ParameterError(f"a baseline record is healthy: it has crack_depth_mm = {crack_depth_mm!r} and fault "
                              f"{faulted['fault']}")
     drawn = specimen_of(config, specimen)
     case = {"case": fault.name, "fault_parameters": dict(fault.parameters)} if fault is not None else {}
-    factor = torque_factor(config, crack_depth_mm, input_torque_Nm, speed_rpm, specimen, baseline, case.get("case"))
+    at_point = {"profile": profile.name, "profile_parameters": dict(profile.parameters)} if profile is not None else {}
+    factor = torque_factor(config, crack_depth_mm, input_torque_Nm, speed_rpm, specimen, baseline, case.get("case"),
+                           at_point.get("profile"))
     system = varied_system(System.from_config(config), drawn)
     excitation = mesh_excitation(drawn.errors, stiffness_table, system.gears)
     torque = input_torque_Nm * factor
-    transient = whole_revolutions_s(sim["transient_s"], speed_rpm)
+    transient = (whole_revolutions_s(sim["transient_s"], speed_rpm) if profile is None
+                 else transient_end_s(speed, sim["transient_s"]))
     def integrated(length_s: float):
-        return simulate(system, excitation.stiffness_N_per_m, input_torque_Nm=torque, speed_rpm=speed_rpm,
+        return simulate(system, excitation.stiffness_N_per_m, input_torque_Nm=torque, speed_rpm=speed,
                         duration_s=length_s, fs_hz=sim["fs_hz"], transient_s=transient,
                         step_safety=sim["step_safety"], static_error_m=excitation.static_error_m,
                         table_revolutions=excitation.revolutions, sensor=sensor_config(config),
                         mesh_angle=sim["mesh_angle"])
 
-    if integrate_s is None:
+    if profile is not None:  # the period's repeat holds at constant speed only
+        signals = integrated(duration_s)
+        record = {"record": {"method": "full", "record_samples": len(signals), "period_samples": 0,
+                             "periodic_rtol": sim["periodic_rtol"], "reason": f"the speed profile {profile.name}"}}
+    elif integrate_s is None:
         signals, record = integrated(duration_s), {}
     else:
         signals, record = simulate_record(integrated, excitation.revolutions, speed_rpm, sim["fs_hz"], duration_s,
@@ -300,7 +323,7 @@ def simulate_specimen(
         **signal_metadata(signals, system, config, crack_depth_mm * 1e-3, torque, speed_rpm, sim["fs_hz"],
                           transient, duration_s),
         "run": {"variant": config["variant"], "crack_depth_mm": crack_depth_mm, **faulted, **case,
-                "input_torque_Nm": input_torque_Nm, "speed_rpm": speed_rpm, "specimen": int(specimen),
+                "input_torque_Nm": input_torque_Nm, "speed_rpm": speed_rpm, **at_point, "specimen": int(specimen),
                 "fs_hz": sim["fs_hz"], **({"baseline": True} if baseline else {})},
         "variation": {**drawn.summary(system.gears), "torque_factor": factor,
                       "static_error_rms_m": float(np.std(excitation.static_error_m))},
@@ -324,7 +347,7 @@ def simulate_runs(config: dict[str, Any], stiffness_table, runs, threads: int = 
         Mesh stiffness over one pinion revolution, shared by every run (one crack depth).
     runs : iterable of tuple
         ``(crack_depth_mm, input_torque_Nm, speed_rpm, specimen, duration_s)`` of each run, and
-        optionally ``baseline`` and ``integrate_s`` (:func:`simulate_specimen`).
+        optionally ``baseline``, ``integrate_s`` and ``profile`` (:func:`simulate_specimen`).
     threads : int
         Runs integrated at once (1: one after the other, in this thread).
     fault : FaultCase, optional

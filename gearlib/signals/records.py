@@ -21,6 +21,7 @@ from gearlib.core.parameters import ParameterError, check_range
 from gearlib.signals import condition_indicators as ci
 from gearlib.signals.features import (BaselineReference, analyse_average, baseline_reference, check_analysis,
                                       finished_baseline, finished_features)
+from gearlib.signals.windows import window_speed_rpm
 
 #: Ratio of successive N of :func:`average_ladder`.
 LADDER_RATIO = 4
@@ -39,9 +40,10 @@ def average_ladder(record_revolutions: int) -> tuple[int, ...]:
 
 
 def _averages(record: np.ndarray, fs_hz: float, speed_rpm: float, teeth_pinion: int, teeth_gear: int,
-              averaged: Sequence[int], pulse_times_s: np.ndarray | None):
+              averaged: Sequence[int], pulse_times_s: np.ndarray | None, varying_speed: bool = False):
     """Per N of ``averaged``: :func:`gearlib.signals.features.analyse_average` of the record's first N
-    revolutions, from one angular resampling of the whole record."""
+    revolutions, from one angular resampling of the whole record (at their mean speed between the
+    pulses, :func:`gearlib.signals.windows.window_speed_rpm`, if ``varying_speed``)."""
     arr = np.asarray(record, dtype=float)
     n = ci.SAMPLES_PER_REVOLUTION
     fs, _ = check_analysis(fs_hz, speed_rpm, teeth_pinion, teeth_gear)
@@ -59,12 +61,13 @@ def _averages(record: np.ndarray, fs_hz: float, speed_rpm: float, teeth_pinion: 
             raise ParameterError(f"an average of {count} revolutions needs a record of as many; this one holds "
                                  f"{rows.shape[0]}")
         tsa = ci.revolution_average(rows[:count], n)
-        yield count, analyse_average(arr[bounds[0]:bounds[count]], tsa, speed_rpm, teeth_pinion)
+        speed = window_speed_rpm(pulse_times_s, arr.size, fs, count) if varying_speed else speed_rpm
+        yield count, analyse_average(arr[bounds[0]:bounds[count]], tsa, speed, teeth_pinion)
 
 
 def averaged_features(record: np.ndarray, fs_hz: float, speed_rpm: float, teeth_pinion: int, teeth_gear: int,
                       averaged: Sequence[int], pulse_times_s: np.ndarray | None = None,
-                      baselines: dict[int, BaselineReference] | None = None
+                      baselines: dict[int, BaselineReference] | None = None, varying_speed: bool = False
                       ) -> dict[int, tuple[dict[str, float], np.ndarray]]:
     """Every indicator of the synchronous average of the record's first N revolutions, per N.
 
@@ -87,6 +90,10 @@ def averaged_features(record: np.ndarray, fs_hz: float, speed_rpm: float, teeth_
     baselines : dict, optional
         Per N, the reference from the baseline record's average of as many revolutions
         (:func:`reference_at` of :func:`averaged_baseline`).
+    varying_speed : bool
+        The speed varies (a speed profile, ``pulse_times_s`` required): each N's spectral lines are read
+        at its revolutions' mean speed between the pulses (:func:`gearlib.signals.windows.window_speed_rpm`),
+        not at ``speed_rpm``.
 
     Returns
     -------
@@ -97,17 +104,17 @@ def averaged_features(record: np.ndarray, fs_hz: float, speed_rpm: float, teeth_
     return {count: (finished_features(analysed, teeth_pinion, None if baselines is None else baselines[count]),
                     analysed[1]["tsa"])
             for count, analysed in _averages(record, fs_hz, speed_rpm, teeth_pinion, teeth_gear, averaged,
-                                             pulse_times_s)}
+                                             pulse_times_s, varying_speed)}
 
 
 def averaged_baseline(record: np.ndarray, fs_hz: float, speed_rpm: float, teeth_pinion: int, teeth_gear: int,
-                      averaged: Sequence[int],
-                      pulse_times_s: np.ndarray | None = None) -> dict[int, dict[str, float | np.ndarray]]:
+                      averaged: Sequence[int], pulse_times_s: np.ndarray | None = None,
+                      varying_speed: bool = False) -> dict[int, dict[str, float | np.ndarray]]:
     """Per N, what :func:`gearlib.signals.features.baseline_window` gives for a baseline record's first N
     revolutions, averaged as :func:`averaged_features` does (same arguments)."""
     return {count: finished_baseline(analysed)
             for count, analysed in _averages(record, fs_hz, speed_rpm, teeth_pinion, teeth_gear, averaged,
-                                             pulse_times_s)}
+                                             pulse_times_s, varying_speed)}
 
 
 def reference_at(rows: Sequence[dict]) -> BaselineReference:

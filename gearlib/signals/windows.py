@@ -13,7 +13,8 @@ import math
 import numpy as np
 
 from gearlib.core.parameters import ParameterError, check_range
-from gearlib.signals.condition_indicators import TACHO_MARGIN
+from gearlib.dynamics.speed_profile import SpeedProfile
+from gearlib.signals.condition_indicators import TACHO_MARGIN, tacho_revolutions
 
 
 def samples_per_revolution(fs_hz: float, speed_rpm: float) -> float:
@@ -53,6 +54,28 @@ def record_spans_s(fs_hz: float, speed_rpm: float, features: dict, tachometer: b
                              f"revolutions must fit in features.record_revolutions = {record}")
     return (recorded_duration_s(fs_hz, speed_rpm, 1, record, tachometer),
             recorded_duration_s(fs_hz, speed_rpm, revs, count, tachometer))
+
+
+def profile_record_s(profile: SpeedProfile, transient_end_s: float, revolutions: int, fs_hz: float) -> float:
+    """The record [s] a run under a speed ``profile`` keeps after its transient's end ``transient_end_s`` [s]
+    (at a whole revolution): ``revolutions`` whole nominal revolutions after the first pulse inside it,
+    so one more, and the margins of :func:`tacho_windows` with two samples to spare, as
+    :func:`recorded_duration_s` with the tachometer at constant speed."""
+    revolutions = int(check_range("features.record_revolutions", revolutions, 1, None))
+    start = float(profile.angle_rad(np.array([transient_end_s]))[0])
+    end = float(profile.time_at_angle_s(start + 2.0 * math.pi * (revolutions + 1))[0])
+    return end - transient_end_s + (2.0 * TACHO_MARGIN + 2.0) / fs_hz
+
+
+def window_speed_rpm(pulse_times_s, n_samples: int, fs_hz: float, revolutions: int | None = None) -> float:
+    """Mean pinion speed [rpm] of a window's (or a record's first ``revolutions``) whole revolutions
+    between its pulses: 60 R / (p_(a+R) - p_a), p_a the first pulse
+    :data:`gearlib.signals.condition_indicators.TACHO_MARGIN` samples inside its ``n_samples``
+    (:func:`gearlib.signals.condition_indicators.tacho_revolutions`; all of them by default)."""
+    pulses = np.asarray(pulse_times_s, dtype=float)
+    first, last = tacho_revolutions(n_samples, fs_hz, pulses)
+    count = last - first if revolutions is None else int(revolutions)
+    return 60.0 * count / float(pulses[first + count] - pulses[first])
 
 
 def window_starts(n_samples: int, fs_hz: float, speed_rpm: float, revolutions_per_window: int,
