@@ -123,6 +123,24 @@ grid:
   crack_depth_mm: [0.0, 0.3, 0.5, 0.7, 0.9, 1.1]   # q at the pinion's pitch circle
   input_torque_Nm: [20.0, 40.0, 60.0]               # T_p; the load torque is always T_e = T_p z2 / z1
   speed_rpm: [600.0, 1000.0, 1500.0]                # n_p, pinion speed
+  # Profile points (gearlib.dynamics.profile_points): operating points whose speed follows n(t) from the start of
+  # the transient, n(0) = speed_rpm, beside the constant ones; each runs at every torque of profile_torques_Nm,
+  # crack depth, fault case and specimen, in every variant (its profile is the tables' profile column). A profile
+  # run is integrated in full (no period to repeat): about 7 s of simulated time for the 100 revolutions of
+  # features.record_revolutions, against 0.4-0.7 s of a constant-speed run (README: Profile points). {} : none.
+  profiles:
+    ramp:                          # a run-up. Assumption: the grid's speed range, 600 -> 1500 rpm, over the record's
+      kind: ramp                   # 100 revolutions (100 rev at the mean 1050 rpm take 5.71 s), from the end of the
+      speed_rpm: 600.0             # transient (0.1 s = one revolution at 600 rpm), a motor's run-up under speed control
+      end_rpm: 1500.0
+      start_s: 0.1
+      ramp_s: 5.71
+    fluctuating:                   # a speed fluctuation about the grid's middle speed. Assumption, no measured basis
+      kind: sinusoidal             # for this drive: +-10 % at 5 Hz, the engine's check of tests/test_speed_profile.py
+      speed_rpm: 1000.0
+      amplitude_rpm: 100.0
+      frequency_hz: 5.0
+  profile_torques_Nm: [40.0]       # T_p of every profile point: the paper's torque only, to keep the default run short
 
 seed: 20261213                     # root of every random draw (specimens, torques and sensor noise)
 

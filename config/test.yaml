@@ -4,6 +4,12 @@ grid:
   crack_depth_mm: [0.0, 0.5, 1.1]
   input_torque_Nm: [20.0, 60.0]
   speed_rpm: [1000.0, 1500.0]
+  # One profile point: a run-up over the 16 revolutions of the tiny record, starting inside the transient (0.1 s,
+  # rounded to the whole revolution 0.12 s at 1000 rpm), which the nominal angle's inversion handles.
+  profiles:
+    ramp: {kind: ramp, speed_rpm: 1000.0, end_rpm: 1500.0, start_s: 0.06, ramp_s: 0.8}
+    fluctuating: null
+  profile_torques_Nm: [60.0]
 
 specimens:
   count: 2

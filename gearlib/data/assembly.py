@@ -17,16 +17,19 @@ import pandas as pd
 
 from gearlib.core.io import package_versions, read_metadata, write_parquet
 from gearlib.core.noise_levels import noise_sort_key
-from gearlib.data.runs import check_classes, fault_of, labels, run_key, with_labels
+from gearlib.data.runs import check_classes, fault_of, labels, profile_of, run_key, with_labels
 from gearlib.data.schema import (WINDOW_UNITS, error_columns, factor_column, feature_units, record_units, run_units,
                                  window_write_options)
+from gearlib.dynamics.profile_points import CONSTANT, profile_points
 from gearlib.physics.faults import fault_cases
 from gearlib.signals.features import FEATURE_NAMES
 
 
-def _read_runs(feature_paths: Sequence[str | Path], classes: dict) -> tuple[pd.DataFrame, dict[str, str]]:
-    """One row per run from the features files' metadata, in the order of its variant and class
-    (``classes``: :func:`gearlib.data.runs.labels`), and the channels' units."""
+def _read_runs(feature_paths: Sequence[str | Path], classes: dict,
+               profiles: Sequence[str]) -> tuple[pd.DataFrame, dict[str, str]]:
+    """One row per run from the features files' metadata, in the order of its variant, class
+    (``classes``: :func:`gearlib.data.runs.labels`) and profile (:func:`_sort_key` of ``profiles``),
+    and the channels' units."""
     rows, channel_units = [], {}
     for path in feature_paths:
         meta = read_metadata(path)
@@ -39,6 +42,7 @@ def _read_runs(feature_paths: Sequence[str | Path], classes: dict) -> tuple[pd.D
             "crack_depth_mm": float(run["crack_depth_mm"]),
             "input_torque_Nm": float(run["input_torque_Nm"]),
             "speed_rpm": float(run["speed_rpm"]),
+            "profile": profile_of(run),
             "specimen": int(run["specimen"]),
             "applied_input_torque_Nm": float(meta["applied_input_torque_Nm"]),
             "applied_load_torque_Nm": float(meta["applied_load_torque_Nm"]),
@@ -54,8 +58,8 @@ def _read_runs(feature_paths: Sequence[str | Path], classes: dict) -> tuple[pd.D
     keys = list(zip(runs["fault"], runs["severity"]))
     check_classes(keys, classes)
     rank = pd.Series([classes[k][0] for k in keys], index=runs.index)
-    order = runs.assign(_class=rank).sort_values(["variant", "_class", "input_torque_Nm", "speed_rpm", "specimen"],
-                                                 kind="mergesort").index
+    order = runs.assign(_class=rank).sort_values(["variant", "_class", "profile", "input_torque_Nm", "speed_rpm",
+                                                  "specimen"], kind="mergesort", key=_sort_key(profiles)).index
     return runs.loc[order].reset_index(drop=True), channel_units
 
 
@@ -68,8 +72,22 @@ def _record_columns(record: dict[str, Any]) -> dict[str, Any]:
             "periodicity_error": float(max(error.values())) if error else float("nan")}
 
 
-# The class (label) orders the faults: healthy, the pitch crack by depth, then the tooth faults.
-_SORT = ["variant", "label", "input_torque_Nm", "speed_rpm", "specimen", "noise_level", "channel", "window_id"]
+# The class (label) orders the faults: healthy, the pitch crack by depth, then the tooth faults; within a class
+# the constant-speed rows come first, in their order without profile points, then each profile point's.
+_SORT = ["variant", "label", "profile", "input_torque_Nm", "speed_rpm", "specimen", "noise_level", "channel",
+         "window_id"]
+
+
+def _sort_key(profiles: Sequence[str]):
+    """``key`` of :meth:`pandas.DataFrame.sort_values`: ``profile`` by its rank (``constant`` 0, then the
+    profile points in the order of ``profiles``), noise levels by theirs
+    (:func:`gearlib.core.noise_levels.noise_sort_key`), every other column as it is."""
+    ranks = {name: rank for rank, name in enumerate([CONSTANT, *profiles])}
+
+    def key(column: pd.Series) -> pd.Series:
+        return column.map(ranks) if column.name == "profile" else noise_sort_key(column)
+
+    return key
 
 
 def build_dataset(feature_paths: Sequence[str | Path], window_paths: Sequence[str | Path],
@@ -88,7 +106,7 @@ def build_dataset(feature_paths: Sequence[str | Path], window_paths: Sequence[st
         ``records.parquet`` and ``runs.parquet`` (each atomically).
     config : dict
         The configuration the runs were made with (its ``grid.crack_depth_mm`` and ``faults`` are the
-        classes, :func:`gearlib.data.runs.labels`).
+        classes, :func:`gearlib.data.runs.labels`; ``grid.profiles`` orders the profile points).
 
     Returns
     -------
@@ -97,11 +115,12 @@ def build_dataset(feature_paths: Sequence[str | Path], window_paths: Sequence[st
     """
     out = Path(out_dir)
     crack_depths, cases = config["grid"]["crack_depth_mm"], fault_cases(config)
-    runs, channel_units = _read_runs(feature_paths, labels(crack_depths, cases))
+    profiles = [p.name for p in profile_points(config)]
+    runs, channel_units = _read_runs(feature_paths, labels(crack_depths, cases), profiles)
 
     def labelled(files, sort):
         df = with_labels(pd.concat([pd.read_parquet(p) for p in files], ignore_index=True), crack_depths, cases)
-        return df.sort_values(sort, kind="mergesort", ignore_index=True, key=noise_sort_key)
+        return df.sort_values(sort, kind="mergesort", ignore_index=True, key=_sort_key(profiles))
 
     features, windows = labelled(feature_paths, _SORT), labelled(window_paths, _SORT)
     records = labelled(record_paths, [c if c != "window_id" else "revolutions_averaged" for c in _SORT])

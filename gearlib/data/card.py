@@ -20,6 +20,7 @@ from gearlib.core.io import package_versions
 from gearlib.core.templates import render
 from gearlib.data.runs import labels
 from gearlib.data.schema import KEY_DESCRIPTIONS, KEY_UNITS, RECORD_DESCRIPTIONS, run_units
+from gearlib.dynamics.profile_points import CONSTANT, profile_points
 from gearlib.physics.faults import fault_cases, run_fault
 from gearlib.physics.stiffness_table import crack_model_name
 from gearlib.signals.noise import describe_noise, noise_model
@@ -73,7 +74,11 @@ def dataset_card(features: pd.DataFrame, windows: pd.DataFrame, runs: pd.DataFra
     by_type = {c.fault: [d for d in cases if d.fault == c.fault] for c in cases}
     fault_rows = [(f"`{fault}`", ", ".join(f"{c.severity:g}" for c in same) + (f" {same[0].unit}" if same[0].unit else ""),
                    ", ".join(f"{k} = {v:g}" for k, v in same[0].parameters) or "—") for fault, same in by_type.items()]
-    lengths = windows.groupby("speed_rpm")["samples"].first().map(len)
+    lengths = windows[windows["profile"] == CONSTANT].groupby("speed_rpm")["samples"].first().map(len)
+    points = profile_points(config)
+    profile_rows = [(f"`{p.name}`", p.parameters["kind"], f"{p.speed_rpm:g}",
+                     ", ".join(f"{k} = {v:g}" for k, v in p.parameters.items() if k not in ("kind", "speed_rpm")))
+                    for p in points]
     shaft_rows = [(f"`{f}`", config["pinion_shaft"][f], config["gear_shaft"][f]) for f in config["pinion_shaft"]]
     run_columns = ", ".join(f"`{c}`" + (f" [{u}]" if (u := run_units(runs).get(c)) else "") for c in runs.columns)
     # the baseline records' section, in a dataset built with them
@@ -116,6 +121,8 @@ def dataset_card(features: pd.DataFrame, windows: pd.DataFrame, runs: pd.DataFra
         noise_levels=sum(len(model.levels) for model in noises.values()),
         label_rows=label_rows,
         fault_rows=fault_rows,
+        profile_rows=profile_rows,
+        profile_torques=", ".join(f"{v:g}" for v in sorted(grid.get("profile_torques_Nm") or [])),
         classes=len(label_rows),
         version_rows=list(package_versions().items()),
         config_yaml=yaml.safe_dump(config, sort_keys=False, allow_unicode=True).rstrip(),

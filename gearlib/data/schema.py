@@ -31,6 +31,8 @@ KEY_UNITS: dict[str, str] = {
     "crack_depth_mm": "mm",
     "input_torque_Nm": "N·m",
     "speed_rpm": "rpm",
+    "profile": "",
+    "window_speed_rpm": "rpm",
     "specimen": "1",
     "noise_level": "",
     "channel": "",
@@ -41,7 +43,8 @@ KEY_UNITS: dict[str, str] = {
 
 KEY_DESCRIPTIONS: dict[str, str] = {
     "run_id": ("run identifier: variant, grid point and specimen (<variant>-q<mm>-T<N·m>-n<rpm>-s<specimen>; a tooth "
-               "fault's run <variant>-<fault>_<severity><unit>-T<N·m>-n<rpm>-s<specimen>)"),
+               "fault's run <variant>-<fault>_<severity><unit>-T<N·m>-n<rpm>-s<specimen>; at a profile point the "
+               "point's name in place of n<rpm>, <variant>-q<mm>-T<N·m>-<profile>-s<specimen>)"),
     "window_id": "index of the window within its run (0 = earliest)",
     "variant": "dataset variant (config/variants/<variant>.yaml): which gear errors the specimens carry",
     "fault": ("the run's fault, on pinion tooth 0: healthy, pitch_crack (the crack at the pitch circle), tip_chip, "
@@ -52,7 +55,16 @@ KEY_DESCRIPTIONS: dict[str, str] = {
     "severity_unit": "unit of severity (mm, or empty for healthy and missing_tooth)",
     "crack_depth_mm": "crack depth q at the pinion's pitch circle (0 = no pitch crack: healthy, or another fault)",
     "input_torque_Nm": "nominal input torque T_p of the grid point (the run's drawn torque is in runs.parquet)",
-    "speed_rpm": "pinion speed n_p",
+    "speed_rpm": ("pinion speed n_p; at a profile point (profile not constant) the profile's n(0), its speed at the "
+                  "start of the transient (the engine's convention; the row's own mean speed is window_speed_rpm)"),
+    "profile": ("the run's speed: constant (the grid's constant speed speed_rpm), or the name of its profile point of "
+                "grid.profiles, whose speed follows n(t) from n(0) = speed_rpm (the card lists each point's kind and "
+                "parameters)"),
+    "window_speed_rpm": ("mean pinion speed of the row's whole revolutions (in the records table: of the N averaged), "
+                         "60 R / their duration between the pulses that bound them (the tacho's, or where the variant "
+                         "has no tachometer an ideal encoder's at each whole revolution of the nominal angle); the "
+                         "spectral features (mesh_amplitude, ser) are read at it. At constant speed it is speed_rpm "
+                         "itself"),
     "specimen": "specimen (gear pair) index: the same specimen at every crack depth, torque and speed",
     "noise_level": ("sensor noise level, its model and unit in the label: 'SNR <x> dB' (white noise at that SNR "
                     "against the channel's variance) or 'floor <x> ug/rtHz' (sensor floors in physical units, labelled by "
@@ -130,9 +142,11 @@ WINDOW_DESCRIPTIONS: dict[str, str] = {
     "start_sample": "first sample of the window in the run's recorded signal",
     "start_time_s": "simulation time of the window's first sample",
     "fs_hz": "sampling rate",
-    "tacho_pulses_s": "times of the tacho pulses that bound the window's revolutions, from its first sample, "
-                      "with the pulses before and after where recorded (sensor.tachometer only; the TSA "
-                      "is driven by them)",
+    "tacho_pulses_s": "times of the pulses that bound the window's revolutions, from its first sample, with the "
+                      "pulses before and after where recorded: the tacho's (sensor.tachometer), or at a profile point "
+                      "without a tachometer an ideal encoder's at each whole revolution of the nominal angle; the TSA "
+                      "is driven by them. Null for a constant-speed window without a tachometer (its revolutions are "
+                      "the exact boundaries 60 fs_hz / speed_rpm samples apart from its first sample)",
 }
 
 
@@ -169,7 +183,7 @@ def factor_column(key: str) -> str:
 
 RUN_UNITS = {
     "run_id": "", "variant": "", "fault": "", "severity": "see severity_unit", "severity_unit": "", "crack_depth_mm": "mm",
-    "input_torque_Nm": "N·m", "speed_rpm": "rpm", "specimen": "1",
+    "input_torque_Nm": "N·m", "speed_rpm": "rpm", "profile": "", "specimen": "1",
     "applied_input_torque_Nm": "N·m", "applied_load_torque_Nm": "N·m", "errors_model": "", "errors_grade": "1",
     **{f"{gear}_{name}": "m" for gear in _GEARS for name in (*_ERROR_SIZES, *_ERROR_LISTS)},
     "static_error_rms_m": "m", "fs_hz": "Hz", "dt_s": "s", "record_revolutions": "revolutions", "record_method": "",
@@ -196,7 +210,7 @@ RUN_DESCRIPTIONS = {
     "record_revolutions": "whole pinion revolutions the run recorded after its transient (features.record_revolutions)",
     "record_method": "periodic: the steady-state period integrated once and repeated (exact to periodicity_error); "
                      "full: the whole record integrated (the period was not a whole number of samples, or did not "
-                     "repeat to simulation.periodic_rtol)",
+                     "repeat to simulation.periodic_rtol, or the run is at a profile point: no period)",
     "periodicity_error": "largest difference over the channels between the record's last integrated revolution and "
                          "the one a period before, over the channel's standard deviation (NaN where not checked)",
 }
@@ -266,7 +280,12 @@ def table_fields(table: str, schema: pa.Schema, config: dict[str, Any]) -> list[
     elif table == "windows":
         units = WINDOW_UNITS
         descriptions = {**KEY_DESCRIPTIONS, **WINDOW_DESCRIPTIONS,
-                        "samples": f"the noisy window ({config['dataset']['window_dtype']}), unit of the channel"}
+                        "samples": f"the noisy window ({config['dataset']['window_dtype']}), unit of the channel. Its "
+                                   "length in samples is len(samples): equal within a constant-speed run without a "
+                                   "tachometer; with pulses (tacho_pulses_s) the window runs from a few samples before "
+                                   "its first pulse to a few after its last, so lengths differ by a sample or two at "
+                                   "constant speed and follow the speed at a profile point (a revolution at 600 rpm "
+                                   "holds 2000 samples at 20 kHz, at 1500 rpm 800)"}
     elif table == "records":
         units = record_units()
         descriptions = {**KEY_DESCRIPTIONS, **RECORD_DESCRIPTIONS, "baseline_id": BASELINE_ID_DESCRIPTION,

@@ -86,25 +86,26 @@ class ProfilePoint:
 
 
 def profile_points(config: dict[str, Any]) -> tuple[ProfilePoint, ...]:
-    """The profile points of ``grid.profiles`` (none if absent or empty), each checked before any work.
+    """The profile points of ``grid.profiles`` that run, each checked before any work.
+
+    None if ``grid.profiles`` is absent or empty or ``grid.profile_torques_Nm`` is empty (the switch a
+    configuration laid over the defaults turns them off with, as mappings merge); a point set to
+    ``null`` is dropped (how such a file removes one).
 
     Raises
     ------
     ParameterError
-        A point's bad kind or value (:meth:`ProfilePoint.speed_profile`), the name ``constant``, or
-        profile points without ``grid.profile_torques_Nm``.
+        A point's bad kind or value (:meth:`ProfilePoint.speed_profile`), or the name ``constant``.
     """
     grid = config["grid"]
-    points = tuple(ProfilePoint(str(name), dict(section)) for name, section in (grid.get("profiles") or {}).items())
+    points = tuple(ProfilePoint(str(name), dict(section))
+                   for name, section in (grid.get("profiles") or {}).items() if section is not None)
     for point in points:
         if point.name == CONSTANT:
             raise ParameterError(f"grid.profiles.{CONSTANT}: the name is that of the constant-speed points; "
                                  "choose another")
         point.speed_profile()
-    if points and not grid.get("profile_torques_Nm"):
-        raise ParameterError("grid.profile_torques_Nm is empty: the profile points "
-                             f"{[p.name for p in points]} need at least one input torque [N·m]")
-    return points
+    return points if grid.get("profile_torques_Nm") else ()
 
 
 def transient_end_s(profile: SpeedProfile, transient_s: float) -> float:

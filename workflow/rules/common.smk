@@ -11,6 +11,7 @@ from gearlib.core.parameters import ParameterError
 from gearlib.core.variants import variant_config
 from gearlib.sensors.path import sensor_config
 from gearlib.physics.faults import fault_cases
+from gearlib.dynamics.profile_points import profile_points
 from gearlib.physics.stiffness_table import crack_model_config, crack_model_name
 
 
@@ -104,19 +105,32 @@ SPECIMENS = list(range(config["specimens"]["count"]))
 # which share its stiffness table, so that its work outweighs its start-up (Python, imports,
 # numba's cache): (input torque, speed) of each point, in the grid's order.
 POINTS = list(dict.fromkeys((T, n) for _, T, n in grid_table(config).itertuples(index=False)))
+# The profile points of grid.profiles (gearlib.dynamics.profile_points; each checked here, before any job), each at
+# every torque of grid.profile_torques_Nm: (input torque, point), after the constant points in the same jobs.
+PROFILE_POINTS = [(float(T), point) for point in profile_points(config)
+                  for T in sorted(config["grid"].get("profile_torques_Nm") or [])]
+
+
+def point_directories():
+    """The ``{point}`` of every operating point: input_torque_Nm~<T>/speed_rpm~<n> (as in
+    paramspace.instance_patterns), then input_torque_Nm~<T>/profile~<name>."""
+    return ([f"input_torque_Nm~{T}/speed_rpm~{n}" for T, n in POINTS]
+            + [f"input_torque_Nm~{T}/profile~{point.name}" for T, point in PROFILE_POINTS])
 
 
 def per_crack_depth(pattern):
     """One path per operating point and specimen of a crack depth: ``pattern`` with ``{point}``
-    (as in paramspace.instance_patterns) and ``{specimen}`` filled, ``{variant}`` and
-    ``{crack_depth_mm}`` left."""
-    return [pattern.replace("{point}", f"input_torque_Nm~{T}/speed_rpm~{n}").replace("{specimen}", str(s))
-            for T, n in POINTS for s in SPECIMENS]
+    (:func:`point_directories`) and ``{specimen}`` filled, ``{variant}`` and ``{crack_depth_mm}`` left."""
+    return [pattern.replace("{point}", point).replace("{specimen}", str(s))
+            for point in point_directories() for s in SPECIMENS]
 
 
 def crack_depth_runs():
-    """(input torque [N·m], speed [rpm], specimen) of each run of a job, as per_crack_depth orders them."""
-    return [(T, n, s) for T, n in POINTS for s in SPECIMENS]
+    """(input torque [N·m], speed [rpm], specimen) of each run of a job, as per_crack_depth orders them; a
+    profile point's runs add the point (gearlib.dynamics.profile_points.ProfilePoint.to_dict), their speed
+    its n(0)."""
+    return ([(T, n, s) for T, n in POINTS for s in SPECIMENS]
+            + [(T, point.speed_rpm, s, point.to_dict()) for T, point in PROFILE_POINTS for s in SPECIMENS])
 
 
 def baseline_records(variant):
@@ -130,10 +144,12 @@ def baseline_records(variant):
 
 def every_run(pattern):
     """``pattern`` (with ``{variant}``, ``{point}``, ``{specimen}``) for every run of every variant: the
-    pitch crack's grid (``{point}`` a crack depth, torque and speed), then each tooth fault's (``fault~<case>``,
-    the torque and speed)."""
-    faulted = [f"fault~{case}/input_torque_Nm~{T}/speed_rpm~{n}" for case in FAULT_CASES for T, n in POINTS]
-    return expand(pattern, variant=config["variants"], point=[*paramspace.instance_patterns, *faulted],
+    pitch crack's grid (``{point}`` a crack depth, torque and speed), its profile points (a crack depth, torque
+    and ``profile~<name>``), then each tooth fault's (``fault~<case>``, each operating point)."""
+    profiled = [f"crack_depth_mm~{q}/input_torque_Nm~{T}/profile~{point.name}"
+                for q in sorted(float(v) for v in config["grid"]["crack_depth_mm"]) for T, point in PROFILE_POINTS]
+    faulted = [f"fault~{case}/{point}" for case in FAULT_CASES for point in point_directories()]
+    return expand(pattern, variant=config["variants"], point=[*paramspace.instance_patterns, *profiled, *faulted],
                   specimen=SPECIMENS)
 
 

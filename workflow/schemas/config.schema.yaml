@@ -242,6 +242,32 @@ properties:
         uniqueItems: true
         items: {type: number, minimum: 60, maximum: 30000}
         description: "pinion speeds n_p [rpm]"
+      profiles:
+        type: [object, "null"]
+        description: "profile points: named speed profiles n(t) run beside the constant speeds
+          (gearlib.dynamics.profile_points); empty or absent: none"
+        propertyNames: {pattern: "^[a-z][a-z0-9_]*$", not: {const: constant}}
+        additionalProperties:
+          type: [object, "null"]
+          description: "a profile point, or null to drop one a file below set"
+          additionalProperties: false
+          required: [kind, speed_rpm]
+          properties:
+            kind: {enum: [ramp, sinusoidal]}
+            speed_rpm: {type: number, minimum: 60, maximum: 30000,
+                        description: "n(0) [rpm], the runs' speed_rpm"}
+            end_rpm: {type: number, minimum: 0, maximum: 100000, description: "ramp: the speed after the ramp [rpm]"}
+            start_s: {type: number, minimum: 0, maximum: 10000, description: "ramp: its start [s] from the transient's"}
+            ramp_s: {type: number, exclusiveMinimum: 0, maximum: 10000, description: "ramp: its length [s]"}
+            amplitude_rpm: {type: number, minimum: 0, maximum: 100000,
+                            description: "sinusoidal: the fluctuation's amplitude [rpm], at most speed_rpm"}
+            frequency_hz: {type: number, exclusiveMinimum: 0, maximum: 10000,
+                           description: "sinusoidal: its frequency [Hz]"}
+      profile_torques_Nm:
+        type: array
+        uniqueItems: true
+        items: {type: number, exclusiveMinimum: 0, maximum: 10000}
+        description: "input torques T_p [N·m] of every profile point; empty: no profile point runs"
 
   seed:
     type: integer
