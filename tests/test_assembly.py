@@ -90,9 +90,10 @@ def test_build_dataset_tables_units_and_labels(tables):
     assert set(runs["record_method"]) == {"full"} and set(runs["record_revolutions"]) == {3}
     records = pd.read_parquet(paths["records"])
     assert len(records) == 8 * 2 * 2 * 2  # runs x record channels x N (1, 3) x SNR levels
-    assert records.columns[:13].tolist() == ["run_id", "variant", "fault", "severity", "severity_unit", "crack_depth_mm",
-                                             "input_torque_Nm", "speed_rpm", "specimen", "noise_level", "channel",
-                                             "label", "label_name"]
+    assert records.columns[:14].tolist() == ["run_id", "variant", "fault", "severity", "severity_unit", "crack_depth_mm",
+                                             "input_torque_Nm", "speed_rpm", "profile", "specimen", "noise_level",
+                                             "channel", "label", "label_name"]
+    assert set(records["profile"]) == {"constant"} and (records["window_speed_rpm"] == records["speed_rpm"]).all()
     assert set(zip(records["fault"], records["severity"])) == {("healthy", 0.0), ("pitch_crack", 0.5)}
     assert read_units(paths["records"])["revolutions_averaged"] == "revolutions"
     # N = 1 averages the first revolution: the first window's raw samples (its time-domain indices are

@@ -35,7 +35,7 @@ def test_card_names_every_errors_model_it_describes():
 def test_card_refuses_a_crack_model_it_cannot_describe(tables):
     paths, config = tables
     features, runs = pd.read_parquet(paths["features"]), pd.read_parquet(paths["runs"])
-    windows = pd.read_parquet(paths["windows"], columns=["speed_rpm", "samples"])
+    windows = pd.read_parquet(paths["windows"], columns=["speed_rpm", "profile", "samples"])
     records = pd.read_parquet(paths["records"], columns=["channel", "revolutions_averaged"])
     config = {**config, "stiffness": {**config["stiffness"], "method": "measured"}}
     with pytest.raises(ParameterError, match="stiffness.method = 'measured' must be one of"):

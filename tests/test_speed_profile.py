@@ -218,5 +218,5 @@ def test_the_workflow_refuses_a_speed_profile_before_any_work():
     config = variant_config(CONFIG, CONFIG["variants"][0])
     config["simulation"] = {**config["simulation"], "speed_profile": {**config["simulation"]["speed_profile"],
                                                                       "kind": "ramp"}}
-    with pytest.raises(ParameterError, match="simulation.speed_profile.kind = 'ramp': the dataset's runs"):
+    with pytest.raises(ParameterError, match="simulation.speed_profile.kind = 'ramp': a dataset run's speed is a point of grid.speed_rpm or a profile point of grid.profiles"):
         simulate_specimen(config, None, 0.0, 40.0, 1000.0, 0, 0.01)

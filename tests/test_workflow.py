@@ -248,6 +248,40 @@ def test_baseline_records_stay_out_of_the_tables_and_each_run_uses_its_own(run, 
     assert set(detections["features"]) == {"standard", "specimen_baseline"}
 
 
+def test_profile_rows_and_the_constant_rows_as_without_profile_points(run, test_config, tmp_path):
+    """The tiny run's profile point (config/test.yaml) runs at every crack depth, fault and specimen of each
+    variant, its windows' lengths follow the ramp; the dataset assembled with grid.profile_torques_Nm: [] (no
+    profile point) from the same run files equals the constant rows, value for value."""
+    features = pd.read_parquet(run / "data/dataset/features.parquet")
+    runs = pd.read_parquet(run / "data/dataset/runs.parquet")
+    ramp = runs[runs["profile"] == "ramp"]
+    cases = 1 + len(fault_cases(test_config)) + len(test_config["grid"]["crack_depth_mm"]) - 1
+    assert len(ramp) == len(test_config["variants"]) * cases * test_config["specimens"]["count"]
+    assert set(ramp["record_method"]) == {"full"} and (ramp["speed_rpm"] == 1000.0).all()
+    assert ramp["run_id"].str.contains("-T60.0-ramp-s").all()
+    windows = pd.read_parquet(run / "data/dataset/windows.parquet", columns=["profile", "run_id", "noise_level",
+                                                                             "channel", "samples", "window_speed_rpm"])
+    for _, one in windows[windows["profile"] == "ramp"].groupby(["run_id", "noise_level", "channel"]):
+        assert one["window_speed_rpm"].is_monotonic_increasing and one["samples"].map(len).is_monotonic_decreasing
+    constant = features["profile"] == "constant"
+    assert (features.loc[constant, "window_speed_rpm"] == features.loc[constant, "speed_rpm"]).all()
+    copy = tmp_path / "without"
+    shutil.copytree(run, copy, symlinks=True)
+    shutil.rmtree(copy / "data" / "dataset")
+    (copy / "config" / "without.yaml").write_text("grid:\n  profile_torques_Nm: []\n")
+    snakemake(copy, *dataset_tables_of(), "--configfile", "config/test.yaml", "config/without.yaml",
+              "--rerun-triggers", "mtime")
+    for name in ("features", "windows", "records", "runs"):
+        with_ = pd.read_parquet(run / f"data/dataset/{name}.parquet")
+        without = pd.read_parquet(copy / f"data/dataset/{name}.parquet")
+        kept = with_[with_["profile"] == "constant"].reset_index(drop=True)
+        pd.testing.assert_frame_equal(without, kept[without.columns])
+
+
+def dataset_tables_of():
+    return [f"data/dataset/{name}.parquet" for name in ("features", "windows", "records", "runs")]
+
+
 def test_second_run_has_nothing_to_do(run):
     proc = snakemake(run, "--configfile", "config/test.yaml", "--dry-run")
     assert "Nothing to be done" in proc.stdout + proc.stderr
@@ -369,6 +403,11 @@ def test_variant_schema_checks_the_variant_sections(test_config):
          "benchmark.classifier_variant = 'perfect' must be one of variants"),
         ({"faults": {"spall": {"length_mm": [0.5, 2.5]}}},
          "faults.spall.length_mm = 2.5 is outside the allowed range (0, 2.16777] mm"),
+        ({"grid": {"profiles": {"ramp": {"start_s": -1.0}}}},
+         "grid.profiles.ramp.start_s = -1.0 is outside the allowed range [0, 10000]"),
+        ({"grid": {"profiles": {"fluctuating": {"kind": "sinusoidal", "speed_rpm": 1000.0, "amplitude_rpm": 1200.0,
+                                                "frequency_hz": 5.0}}}},
+         "grid.profiles.fluctuating.amplitude_rpm = 1200.0 rpm is outside the allowed range [0, 1000] rpm"),
     ],
 )
 def test_bad_config_stops_the_run_before_any_job(tmp_path, override, message):

@@ -58,7 +58,7 @@ def dataset_card(features: pd.DataFrame, windows: pd.DataFrame, runs: pd.DataFra
     """The dataset card (``README.md``): content, what the benchmark found, columns and units,
     parameters, how it was made.
 
-    ``windows`` needs ``speed_rpm`` and ``samples``, ``records`` ``channel`` and
+    ``windows`` needs ``speed_rpm``, ``profile`` and ``samples``, ``records`` ``channel`` and
     ``revolutions_averaged``; ``sizes`` gives the bytes of the ``features``, ``windows``,
     ``records`` and ``runs`` files; ``findings`` is :func:`gearlib.publish.card.benchmark_findings`.
     """

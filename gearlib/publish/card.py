@@ -87,7 +87,7 @@ def write_card(out_dir: str | Path, config: dict[str, Any], detection_metrics_pa
     paths = {name: out / f"{name}.parquet" for name in TABLES}
     findings = benchmark_findings(paths["features"], detection_metrics_path, pod_path, benchmark, fault_paths)
     features, runs = pd.read_parquet(paths["features"]), pd.read_parquet(paths["runs"])
-    windows = pd.read_parquet(paths["windows"], columns=["speed_rpm", "samples"])
+    windows = pd.read_parquet(paths["windows"], columns=["speed_rpm", "profile", "samples"])
     records = pd.read_parquet(paths["records"], columns=["channel", "revolutions_averaged"])
     card = card_front_matter(paths, config) + dataset_card(
         features, windows, runs, records, {**config, "benchmark": benchmark}, read_metadata(paths["features"])["channel_units"],
