@@ -126,8 +126,9 @@ grid:
   # Profile points (gearlib.dynamics.profile_points): operating points whose speed follows n(t) from the start of
   # the transient, n(0) = speed_rpm, beside the constant ones; each runs at every torque of profile_torques_Nm,
   # crack depth, fault case and specimen, in every variant (its profile is the tables' profile column). A profile
-  # run is integrated in full (no period to repeat): about 7 s of simulated time for the 100 revolutions of
-  # features.record_revolutions, against 0.4-0.7 s of a constant-speed run (README: Profile points). {} : none.
+  # run is integrated in full (no period to repeat): 5.8-6.1 s for the 100 revolutions of features.record_revolutions,
+  # 2.3-2.9 CPU s against 0.19 s of a constant run at 1000 rpm; the default's 156 profile runs about triple the
+  # simulate stage (README: Profile points). profile_torques_Nm: [] runs none; a point set to null is dropped.
   profiles:
     ramp:                          # a run-up. Assumption: the grid's speed range, 600 -> 1500 rpm, over the record's
       kind: ramp                   # 100 revolutions (100 rev at the mean 1050 rpm take 5.71 s), from the end of the
