@@ -93,7 +93,7 @@ def _job(tmp_path, variant, runs):
                                         "features": {"record_revolutions": 4, "record_channels": ["acc_y2"],
                                                      "revolutions_per_window": 1, "windows_per_run": 3}})
     config = variant_config(base, variant, "config/variants")
-    sim = {k: config[k] for k in ("gear_pair", "crack", "disks", "pinion_shaft", "gear_shaft", "stiffness",
+    sim = {k: config[k] for k in ("gear_pair", "crack", "disks", "pinion_shaft", "gear_shaft", "stiffness", "drive",
                                    "simulation", "seed", "specimens", "errors", "sensor", "variant", "features")}
     feat = {"gear_pair": config["gear_pair"], "seed": config["seed"], "features": config["features"],
             "noise": config["noise"], "sensor": config["sensor"], "dataset": {"window_dtype": "float32"}}

@@ -42,6 +42,7 @@ from gearlib.signals.spectrum import (
     sideband_energy_ratio,
 )
 from gearlib.signals import tacho_pulses
+from gearlib.signals.order_tracking import tacho_revolutions
 
 #: Unit of every feature: "1" dimensionless, "[x]" the unit of the input signal (m/s^2 for the
 #: ``acc_*`` channels, m for ``dte``, N for ``mesh_force``), "[x]^2" its square.
@@ -233,7 +234,7 @@ def _analyse(x, fs_hz, speed_rpm, teeth_pinion, teeth_gear, na4_baseline_varianc
         tsa = ci.time_synchronous_average(arr, fs, speed_rpm, samples_per_revolution)
     else:
         pulses = np.asarray(pulse_times_s, dtype=float)
-        first, last = ci.tacho_revolutions(arr.size, fs, pulses)
+        first, last = tacho_revolutions(arr.size, fs, pulses)
         raw = arr[math.ceil(pulses[first] * fs):math.ceil(pulses[last] * fs)]
         tsa = ci.tacho_synchronous_average(arr, fs, pulses, samples_per_revolution)
     return analyse_average(raw, tsa, speed_rpm, z1, na4_baseline_variance, nb4_baseline_variance,

@@ -70,8 +70,8 @@ def profile_record_s(profile: SpeedProfile, transient_end_s: float, revolutions:
 def window_speed_rpm(pulse_times_s, n_samples: int, fs_hz: float, revolutions: int | None = None) -> float:
     """Mean pinion speed [rpm] of a window's (or a record's first ``revolutions``) whole revolutions
     between its pulses: 60 R / (p_(a+R) - p_a), p_a the first pulse
-    :data:`gearlib.signals.condition_indicators.TACHO_MARGIN` samples inside its ``n_samples``
-    (:func:`gearlib.signals.condition_indicators.tacho_revolutions`; all of them by default)."""
+    :data:`gearlib.signals.order_tracking.TACHO_MARGIN` samples inside its ``n_samples``
+    (:func:`gearlib.signals.order_tracking.tacho_revolutions`; all of them by default)."""
     pulses = np.asarray(pulse_times_s, dtype=float)
     first, last = tacho_revolutions(n_samples, fs_hz, pulses)
     count = last - first if revolutions is None else int(revolutions)

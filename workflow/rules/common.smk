@@ -155,7 +155,7 @@ def every_run(pattern):
 
 def physics_config(config):
     """The sections that define the machine and the simulation (rerun when they change)."""
-    keys = ("gear_pair", "crack", "disks", "pinion_shaft", "gear_shaft", "stiffness", "simulation")
+    keys = ("gear_pair", "crack", "disks", "pinion_shaft", "gear_shaft", "stiffness", "simulation", "drive")
     return {k: config[k] for k in keys}
 
 
