@@ -87,6 +87,21 @@ simulation:
     amplitude_rpm: null            # sinusoidal: speed_rpm + amplitude_rpm sin(2 pi frequency_hz t). No defaults: no
     frequency_hz: null             # measured speed fluctuation of this drive exists
     file: null                     # table: a CSV with columns time_s [s] and speed_rpm [rpm], from time_s = 0 at speed_rpm
+  load_torque:                     # the load T_e(t) = T_e0 (1 + r(t)) on the gear shaft, T_e0 = T_p z2 / z1 (gearlib.dynamics.
+                                   # load_torque). The workflow runs constant loads only
+    kind: constant                 # constant (the paper's runs), or random: a seeded Gaussian r (seed, LOAD_STREAM)
+    rms_fraction: null             # random: rms of r, a fraction of T_e0, in [0, 0.225] (T_e >= 0.1 T_e0 at 4 rms;
+                                   # a realised r below 0.9 of -1 is refused). No defaults: no measured load of this rig
+    bandwidth_hz: null             # random: r's power spectral density is flat on (0, bandwidth_hz], zero above; at
+                                   # most 0.35 fs_hz, the anti-alias filter's pass band
+
+# The drive (gearlib.dynamics.drive): feed-forward T_p + J_eq dOmega/dt, and a PI speed loop on the motor (disk 1)
+# tuned by the symmetric optimum (a = 4) to a crossover f_c: K_p = J_eq 2 pi f_c, K_i = K_p 2 pi f_c / 4, the closed
+# loop's double pole at -pi f_c. A load that fluctuates needs the loop (f_c > 0).
+drive:
+  speed_loop_bandwidth_hz: 0.0     # f_c in [0, 50] Hz. 0: the ideal drive (gains 0, the speed imposed), the paper's
+                                   # model and the dataset's runs, bit-identical to them; 10-20 Hz is a usual
+                                   # industrial speed loop's (README: The mesh at the actual angle, and speed profiles)
 
 # Tooth faults besides the pitch crack (gearlib.physics.faults), each on pinion tooth 0, with their severities
 # in the unit of the key. Every severity grid and parameter here is an assumption (no measured fault of this
@@ -123,6 +138,25 @@ grid:
   crack_depth_mm: [0.0, 0.3, 0.5, 0.7, 0.9, 1.1]   # q at the pinion's pitch circle
   input_torque_Nm: [20.0, 40.0, 60.0]               # T_p; the load torque is always T_e = T_p z2 / z1
   speed_rpm: [600.0, 1000.0, 1500.0]                # n_p, pinion speed
+  # Profile points (gearlib.dynamics.profile_points): operating points whose speed follows n(t) from the start of
+  # the transient, n(0) = speed_rpm, beside the constant ones; each runs at every torque of profile_torques_Nm,
+  # crack depth, fault case and specimen, in every variant (its profile is the tables' profile column). A profile
+  # run is integrated in full (no period to repeat): 5.8-6.1 s for the 100 revolutions of features.record_revolutions,
+  # 2.3-2.9 CPU s against 0.19 s of a constant run at 1000 rpm; the default's 156 profile runs about triple the
+  # simulate stage (README: Profile points). profile_torques_Nm: [] runs none; a point set to null is dropped.
+  profiles:
+    ramp:                          # a run-up. Assumption: the grid's speed range, 600 -> 1500 rpm, over the record's
+      kind: ramp                   # 100 revolutions (100 rev at the mean 1050 rpm take 5.71 s), from the end of the
+      speed_rpm: 600.0             # transient (0.1 s = one revolution at 600 rpm), a motor's run-up under speed control
+      end_rpm: 1500.0
+      start_s: 0.1
+      ramp_s: 5.71
+    fluctuating:                   # a speed fluctuation about the grid's middle speed. Assumption, no measured basis
+      kind: sinusoidal             # for this drive: +-10 % at 5 Hz, the engine's check of tests/test_speed_profile.py
+      speed_rpm: 1000.0
+      amplitude_rpm: 100.0
+      frequency_hz: 5.0
+  profile_torques_Nm: [40.0]       # T_p of every profile point: the paper's torque only, to keep the default run short
 
 seed: 20261213                     # root of every random draw (specimens, torques and sensor noise)
 

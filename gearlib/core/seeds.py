@@ -5,7 +5,8 @@ A specimen's draws come from a :class:`numpy.random.SeedSequence` of the configu
 (:func:`specimen_seed`); a run's from ``seed``, a stream tag, the grid point's values (in µm,
 mN·m and mrpm, not its position in the grid, so adding a grid value leaves the other runs' draws
 unchanged) and the specimen index (:func:`run_seed`); a run with a tooth fault of the ``faults`` section
-adds its case (:func:`case_key`). No seed depends on the dataset variant.
+adds its case (:func:`case_key`), a run at a profile point of ``grid.profiles`` its profile
+(:func:`profile_key`). No seed depends on the dataset variant.
 """
 
 from __future__ import annotations
@@ -23,12 +24,17 @@ SPECIMEN_STREAM = 3
 """Spawn-key tag of a specimen's draws (:func:`specimen_seed`)."""
 TORQUE_STREAM = 4
 """Spawn-key tag of a run's torque draw."""
+LOAD_STREAM = 5
+"""Spawn-key tag of a run's load-torque process (:func:`load_seed`)."""
 BASELINE_KEY = 1
 """Extra seed-key element of a baseline run's draws (torque, sensor noise): a baseline record is
 a run of its own, recorded before the monitored history, not a copy of the q = 0 run."""
 CASE_KEY = 2
 """Extra seed-key element of a run with a tooth fault of the ``faults`` section (:func:`case_key`), before
 the case's own: its crack depth is 0, and its draws must not repeat those of the healthy run."""
+PROFILE_KEY = 3
+"""Extra seed-key element of a run at a profile point of ``grid.profiles`` (:func:`profile_key`), before the
+point's own: its ``speed_rpm`` is the profile's n(0), which may be a constant point's speed."""
 SHAFT_PART, ERRORS_PART = 0, 1
 """The parts of a specimen drawn from separate streams: shaft/bearing scatter, gear errors (so a
 variant's error model, however many numbers it draws, leaves the scatter unchanged)."""
@@ -43,6 +49,12 @@ def case_key(case: str | None) -> tuple[int, ...]:
     """Extra seed-key elements of a run's fault case (a :class:`gearlib.physics.faults.FaultCase` name,
     ``tip_chip_0.6mm``): none for the healthy and pitch-crack runs, whose draws stay those of their grid point."""
     return () if case is None else (CASE_KEY, zlib.crc32(case.encode()))
+
+
+def profile_key(profile: str | None) -> tuple[int, ...]:
+    """Extra seed-key elements of a run's profile point (its ``grid.profiles`` name, ``ramp``): none for a
+    constant-speed run (``None``), whose draws stay those of its grid point."""
+    return () if profile is None else (PROFILE_KEY, zlib.crc32(profile.encode()))
 
 
 def run_seed(
@@ -61,7 +73,7 @@ def run_seed(
     seed : int
         Root seed of the configuration (``seed``).
     stream : int
-        :data:`TORQUE_STREAM` or :data:`NOISE_STREAM`.
+        :data:`TORQUE_STREAM`, :data:`NOISE_STREAM` or :data:`LOAD_STREAM`.
     crack_depth_mm, input_torque_Nm, speed_rpm : float
         Grid point: crack depth q [mm], input torque T_p [N·m], pinion speed [rpm].
     specimen : int
@@ -79,6 +91,17 @@ def run_seed(
     return np.random.SeedSequence(int(seed), spawn_key=key)
 
 
+def load_seed(seed: int, crack_depth_mm: float, input_torque_Nm: float, speed_rpm: float,
+              specimen: int = 0) -> np.random.SeedSequence:
+    """Seed sequence of one run's random load torque (:mod:`gearlib.dynamics.load_torque`).
+
+    :func:`run_seed` of :data:`LOAD_STREAM` at the grid point, with |T_p| in the key and its sign
+    as an extra element (the command line simulates back-side contact, T_p < 0, too).
+    """
+    return run_seed(seed, LOAD_STREAM, crack_depth_mm, abs(input_torque_Nm), speed_rpm, specimen,
+                    int(input_torque_Nm < 0))
+
+
 def specimen_seed(seed: int, specimen: int, part: int) -> np.random.SeedSequence:
     """Seed sequence of one part (:data:`SHAFT_PART`, :data:`ERRORS_PART`) of a specimen's draws.
 
@@ -91,9 +114,11 @@ def specimen_seed(seed: int, specimen: int, part: int) -> np.random.SeedSequence
 
 def noise_rng(seed: int, run: dict[str, Any], channel: str, level_value: float) -> np.random.Generator:
     """The random generator of one run's, channel's and noise level's sensor noise (a baseline
-    record's own, :data:`BASELINE_KEY`; a fault case's own, :func:`case_key` of ``run["case"]``)."""
+    record's own, :data:`BASELINE_KEY`; a fault case's own, :func:`case_key` of ``run["case"]``; a
+    profile point's own, :func:`profile_key` of ``run["profile"]``)."""
     return np.random.default_rng(run_seed(
         seed, NOISE_STREAM, run["crack_depth_mm"], run["input_torque_Nm"], run["speed_rpm"],
         run["specimen"], zlib.crc32(channel.encode()), zlib.crc32(repr(float(level_value)).encode()),
         *((BASELINE_KEY,) if run.get("baseline") else ()), *case_key(run.get("case")),
+        *profile_key(run.get("profile")),
     ))

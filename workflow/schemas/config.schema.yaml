@@ -218,6 +218,24 @@ properties:
                          description: "sinusoidal: its frequency [Hz]"}
           file: {type: [string, "null"],
                  description: "table: a CSV file with columns time_s [s] and speed_rpm [rpm]"}
+      load_torque:
+        type: object
+        additionalProperties: false
+        description: "the load torque T_e(t) = T_e0 (1 + r(t)) on the gear shaft"
+        properties:
+          kind: {enum: [constant, random]}
+          rms_fraction: {type: [number, "null"], minimum: 0, maximum: 0.225,
+                         description: "random: rms of r, a fraction of the mean load T_e0 [1]"}
+          bandwidth_hz: {type: [number, "null"], exclusiveMinimum: 0, maximum: 100000,
+                         description: "random: edge of r's flat power spectral density [Hz]"}
+
+  drive:
+    type: object
+    additionalProperties: false
+    description: "the drive's speed loop (gearlib.dynamics.drive)"
+    properties:
+      speed_loop_bandwidth_hz: {type: number, minimum: 0, maximum: 50,
+                                description: "crossover f_c of the PI speed loop [Hz]; 0 is the ideal drive"}
 
   grid:
     type: object
@@ -242,6 +260,32 @@ properties:
         uniqueItems: true
         items: {type: number, minimum: 60, maximum: 30000}
         description: "pinion speeds n_p [rpm]"
+      profiles:
+        type: [object, "null"]
+        description: "profile points: named speed profiles n(t) run beside the constant speeds
+          (gearlib.dynamics.profile_points); empty or absent: none"
+        propertyNames: {pattern: "^[a-z][a-z0-9_]*$", not: {const: constant}}
+        additionalProperties:
+          type: [object, "null"]
+          description: "a profile point, or null to drop one a file below set"
+          additionalProperties: false
+          required: [kind, speed_rpm]
+          properties:
+            kind: {enum: [ramp, sinusoidal]}
+            speed_rpm: {type: number, minimum: 60, maximum: 30000,
+                        description: "n(0) [rpm], the runs' speed_rpm"}
+            end_rpm: {type: number, minimum: 0, maximum: 100000, description: "ramp: the speed after the ramp [rpm]"}
+            start_s: {type: number, minimum: 0, maximum: 10000, description: "ramp: its start [s] from the transient's"}
+            ramp_s: {type: number, exclusiveMinimum: 0, maximum: 10000, description: "ramp: its length [s]"}
+            amplitude_rpm: {type: number, minimum: 0, maximum: 100000,
+                            description: "sinusoidal: the fluctuation's amplitude [rpm], at most speed_rpm"}
+            frequency_hz: {type: number, exclusiveMinimum: 0, maximum: 10000,
+                           description: "sinusoidal: its frequency [Hz]"}
+      profile_torques_Nm:
+        type: array
+        uniqueItems: true
+        items: {type: number, exclusiveMinimum: 0, maximum: 10000}
+        description: "input torques T_p [N·m] of every profile point; empty: no profile point runs"
 
   seed:
     type: integer
