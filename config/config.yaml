@@ -88,7 +88,7 @@ simulation:
     frequency_hz: null             # measured speed fluctuation of this drive exists
     file: null                     # table: a CSV with columns time_s [s] and speed_rpm [rpm], from time_s = 0 at speed_rpm
   load_torque:                     # the load T_e(t) = T_e0 (1 + r(t)) on the gear shaft, T_e0 = T_p z2 / z1 (gearlib.dynamics.
-                                   # load_torque). The workflow runs constant loads only
+                                   # load_torque). The workflow takes it from a profile point only (grid.profiles.<name>.load_torque)
     kind: constant                 # constant (the paper's runs), or random: a seeded Gaussian r (seed, LOAD_STREAM)
     rms_fraction: null             # random: rms of r, a fraction of T_e0, in [0, 0.225] (T_e >= 0.1 T_e0 at 4 rms;
                                    # a realised r below 0.9 of -1 is refused). No defaults: no measured load of this rig
@@ -100,8 +100,9 @@ simulation:
 # loop's double pole at -pi f_c. A load that fluctuates needs the loop (f_c > 0).
 drive:
   speed_loop_bandwidth_hz: 0.0     # f_c in [0, 50] Hz. 0: the ideal drive (gains 0, the speed imposed), the paper's
-                                   # model and the dataset's runs, bit-identical to them; 10-20 Hz is a usual
-                                   # industrial speed loop's (README: The mesh at the actual angle, and speed profiles)
+                                   # model and the default dataset's; 10-20 Hz is a usual industrial speed loop's (README:
+                                   # The mesh at the actual angle, and speed profiles). A profile point with a random load
+                                   # needs f_c > 0, which then drives every run (config/nonstationary.yaml)
 
 # Tooth faults besides the pitch crack (gearlib.physics.faults), each on pinion tooth 0, with their severities
 # in the unit of the key. Every severity grid and parameter here is an assumption (no measured fault of this

@@ -277,9 +277,10 @@ def test_the_command_line_records_the_drive_channels_with_a_random_load(tmp_path
 
 
 def test_the_workflow_refuses_a_random_load_before_any_work():
+    """simulation.load_torque is the command line's; a dataset run's load fluctuates only at its profile point."""
     config = variant_config(CONFIG, CONFIG["variants"][0])
     config["simulation"] = {**config["simulation"], "load_torque": {"kind": "random", "rms_fraction": 0.1,
                                                                     "bandwidth_hz": 50.0}}
-    with pytest.raises(ParameterError, match="simulation.load_torque.kind = 'random', drive.speed_loop_bandwidth_hz = "
-                                             "0.0 Hz: the dataset's runs"):
+    with pytest.raises(ParameterError, match=r"simulation.load_torque.kind = 'random': a dataset run's load is constant "
+                                             r"or that of its profile point \(grid.profiles.<name>.load_torque\)"):
         simulate_specimen(config, None, 0.0, 40.0, 1000.0, 0, 0.01)

@@ -12,6 +12,7 @@ import pandas as pd
 import pytest
 
 from gearlib.core import seeds
+from gearlib.core.channels import DRIVE_CHANNELS
 from gearlib.core.parameters import ParameterError, load_config, merge_config, validate_config
 from gearlib.core.variants import variant_config
 from gearlib.data.assembly import build_dataset
@@ -88,10 +89,11 @@ def test_profile_runs_draw_from_streams_of_their_own_and_constant_runs_as_docume
     assert run_id("realistic", 0.3, 40.0, 1000.0, 2, profile="ramp") == "realistic-q0.3-T40.0-ramp-s2"
 
 
-def _job(tmp_path, variant, runs):
+def _job(tmp_path, variant, runs, overlay=None):
     base = merge_config(load_config(), {"specimens": {"count": 1}, "noise": {"snr_db": [40.0]},
                                         "features": {"record_revolutions": 4, "record_channels": ["acc_y2"],
-                                                     "revolutions_per_window": 1, "windows_per_run": 3}})
+                                                     "revolutions_per_window": 1, "windows_per_run": 3},
+                                        **(overlay or {})})
     config = variant_config(base, variant, "config/variants")
     sim = {k: config[k] for k in ("gear_pair", "crack", "disks", "pinion_shaft", "gear_shaft", "stiffness", "drive",
                                    "simulation", "seed", "specimens", "errors", "sensor", "variant", "features")}
@@ -156,6 +158,50 @@ def test_assembly_with_profile_runs_keeps_the_constant_rows_as_without(tmp_path)
         assert b["profile"].tolist() == sorted(b["profile"], key=lambda p: p != "constant")
         kept = b[b["profile"] == "constant"].reset_index(drop=True)
         # the idealised windows gain tacho_pulses_s (the profile rows' encoder pulses), null in the constant rows
-        assert set(kept.columns) - set(a.columns) <= {"tacho_pulses_s"} and kept.drop(columns=a.columns).isna().all().all()
+        assert set(kept.columns) - set(a.columns) <= {"tacho_pulses_s", *DRIVE_CHANNELS} and kept.drop(columns=a.columns).isna().all().all()
         pd.testing.assert_frame_equal(a, kept[a.columns])
         assert set(b["profile"]) == {"constant", "ramp"}
+
+
+LOADED = {**RAMP, "load_torque": {"kind": "random", "rms_fraction": 0.02, "bandwidth_hz": 20.0}}
+
+
+def test_a_profile_run_carries_its_actual_speed_and_load_with_each_window(tmp_path):
+    """A ramp point with a random load (rms 2 % of T_e0, flat to 20 Hz) under a 10 Hz speed loop, realistic
+    variant: each window row holds the speed_rpm_actual and load_torque_Nm samples of its span. The actual
+    speed is that of station 1, whose angle the tacho reads, so its mean between a window's first and last
+    pulse is 60 R / their span (measured 1e-5 to 7e-5 relative: the pulses are timed between samples, the mean is
+    taken over whole samples); the load moves about its mean T_e0 = T_p z2 / z1, the torque draw applied (measured
+    0.4-2.4 % std in a window, at most 3.9 % off the mean). A constant run beside it records neither (null)."""
+    point = ProfilePoint("ramp", LOADED)
+    config, paths = _job(tmp_path, "realistic", [(40.0, 1000.0, 0), (40.0, 1000.0, 0, point.to_dict())],
+                         {"drive": {"speed_loop_bandwidth_hz": 10.0}})
+    constant = pd.read_parquet(paths["w"][0])
+    assert not {"speed_rpm_actual", "load_torque_Nm"} & set(constant.columns)
+    windows = pd.read_parquet(paths["w"][1])
+    windows = windows[(windows["channel"] == "acc_y2") & (windows["noise_level"] == windows["noise_level"].iloc[0])]
+    fs = 20000.0
+    factor = torque_factor(config, 0.0, 40.0, 1000.0, 0, profile="ramp")
+    mean_load = 40.0 * factor * 90 / 36
+    for _, row in windows.iterrows():
+        speed, load = np.asarray(row["speed_rpm_actual"]), np.asarray(row["load_torque_Nm"])
+        assert speed.size == load.size == len(row["samples"])
+        pulses = np.asarray(row["tacho_pulses_s"])
+        inside = pulses[(pulses * fs >= 18) & (pulses * fs <= speed.size - 19)]
+        t = np.arange(speed.size) / fs
+        span = (t >= inside[0]) & (t <= inside[-1])
+        mean_speed = np.trapezoid(speed[span], t[span]) / (t[span][-1] - t[span][0])
+        assert mean_speed == pytest.approx(row["window_speed_rpm"], rel=2e-4)
+        assert np.abs(load / mean_load - 1.0).max() < 4 * 0.02 and load.std() > 0.002 * mean_load
+
+
+def test_a_random_load_without_the_speed_loop_is_refused_before_any_run():
+    """The ideal drive has no feedback: a point's random load needs drive.speed_loop_bandwidth_hz > 0, and its
+    keys' ranges are checked with the point's (both name the key, the range and the unit)."""
+    config = merge_config(load_config(), {"grid": {"profiles": {"ramp": LOADED}}})
+    with pytest.raises(ParameterError, match=r"drive\.speed_loop_bandwidth_hz = 0\.0 Hz.*\(0, 50\] Hz"):
+        profile_points(config)
+    bad = merge_config(config, {"drive": {"speed_loop_bandwidth_hz": 10.0},
+                                "grid": {"profiles": {"ramp": {"load_torque": {"rms_fraction": 0.5}}}}})
+    with pytest.raises(ParameterError, match=r"grid\.profiles\.ramp\.load_torque\.rms_fraction = 0\.5"):
+        profile_points(bad)

@@ -18,6 +18,7 @@ from typing import Any, Iterable, Sequence
 import numpy as np
 import pandas as pd
 
+from gearlib.core.channels import DRIVE_CHANNELS
 from gearlib.core.io import read_metadata, read_units, write_parquet
 from gearlib.core.parameters import ParameterError
 from gearlib.data.schema import WINDOW_UNITS, feature_units, record_units, window_write_options
@@ -133,7 +134,8 @@ def _noisy_record(signals: pd.DataFrame, run: dict[str, Any], config: dict[str, 
     fs = float(run["fs_hz"])
     speed = float(run["speed_rpm"])
     sensor = sensor_config(config)
-    channels = [c for c in signals.columns if c not in ("time_s", "tacho")] if channels is None else list(channels)
+    channels = ([c for c in signals.columns if c not in ("time_s", "tacho", *DRIVE_CHANNELS)] if channels is None
+                else list(channels))
     revolutions, count = feat_cfg["revolutions_per_window"], feat_cfg["windows_per_run"]
     if sensor.tachometer or "profile" in run:
         pulses = (pulse_times_s(signals["tacho"].to_numpy(), fs) if sensor.tachometer
@@ -248,6 +250,8 @@ def run_tables(signals: pd.DataFrame, run: dict[str, Any], config: dict[str, Any
         extra = {"baseline_id": bid}
     fault = fault_of(run)
     (starts, stops, pulses), ladder, record_pulses, noisy = _noisy_record(signals, run, config, channels)
+    # the drive's channels, where recorded, go with each window as measured (no sensor noise is modelled for them)
+    drive = {c: signals[c].to_numpy(dtype=dtype) for c in DRIVE_CHANNELS if c in signals.columns}
     feature_rows, window_rows, record_rows = [], [], []
     for level, channel, record, clipped in noisy:
         rest = {"variant": str(run["variant"]), **fault, "crack_depth_mm": float(run["crack_depth_mm"]),
@@ -270,7 +274,7 @@ def run_tables(signals: pd.DataFrame, run: dict[str, Any], config: dict[str, Any
             tacho = {} if window_pulses is None else {"tacho_pulses_s": window_pulses}
             window_rows.append({"run_id": rid, "window_id": w, **rest, **at_rails,
                                 "start_sample": int(start), "start_time_s": float(time_s[start]), "fs_hz": fs,
-                                **tacho, "samples": window})
+                                **tacho, **{c: drive[c][start:end] for c in drive}, "samples": window})
         if channel not in config["features"]["record_channels"]:
             continue
         references = None

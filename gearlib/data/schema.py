@@ -17,6 +17,7 @@ import numpy as np
 import pandas as pd
 import pyarrow as pa
 
+from gearlib.core.channels import DRIVE_CHANNELS, channel_description, channel_unit
 from gearlib.signals.features import (BASELINE_FEATURE_DESCRIPTIONS, BASELINE_FEATURE_UNITS, FEATURE_NAMES,
                                       FEATURE_UNITS)
 
@@ -126,7 +127,7 @@ def window_write_options(windows: pd.DataFrame) -> dict[str, Any]:
     Noisy samples are nearly all distinct, so a dictionary only adds an index to each value
     (about 6 instead of 4 bytes per float32).
     """
-    return {"use_dictionary": [c for c in windows.columns if c not in ("samples", "tsa")]}
+    return {"use_dictionary": [c for c in windows.columns if c not in ("samples", "tsa", *DRIVE_CHANNELS)]}
 
 
 WINDOW_UNITS: dict[str, str] = {
@@ -135,6 +136,7 @@ WINDOW_UNITS: dict[str, str] = {
     "start_time_s": "s",
     "fs_hz": "Hz",
     "tacho_pulses_s": "s",
+    **{c: channel_unit(c) for c in DRIVE_CHANNELS},
     "samples": "unit of the channel (see channel_units)",
 }
 
@@ -147,6 +149,8 @@ WINDOW_DESCRIPTIONS: dict[str, str] = {
                       "without a tachometer an ideal encoder's at each whole revolution of the nominal angle; the TSA "
                       "is driven by them. Null for a constant-speed window without a tachometer (its revolutions are "
                       "the exact boundaries 60 fs_hz / speed_rpm samples apart from its first sample)",
+    **{c: f"{channel_description(c)}, over the window's samples, as simulated (no sensor model): recorded at a profile "
+          "point (grid.profiles), null at a constant speed and load" for c in DRIVE_CHANNELS},
 }
 
 

@@ -20,6 +20,12 @@ Timing of a profile run (time t from the start of the integration, as in the pro
   at the record's first sample, as a constant-speed run's tacho windows do.
 * It is integrated in full: the repeat of the period (:mod:`gearlib.dynamics.record`) holds at
   constant speed only.
+
+A point may carry a load torque of its own (``load_torque``, :mod:`gearlib.dynamics.load_torque`): a
+random one is drawn for each run from the run's load stream and needs the drive's speed loop
+(``drive.speed_loop_bandwidth_hz`` > 0), which then holds every run of the grid to its speed. Its
+runs record the speed and load channels (:data:`gearlib.core.channels.DRIVE_CHANNELS`), as every
+profile run does.
 """
 
 from __future__ import annotations
@@ -31,12 +37,14 @@ from typing import Any
 import numpy as np
 
 from gearlib.core.parameters import ParameterError
+from gearlib.dynamics import drive, load_torque
 from gearlib.dynamics.speed_profile import SpeedProfile, from_config
 
 #: The ``profile`` of a constant-speed run (a point of ``grid.speed_rpm``).
 CONSTANT = "constant"
 #: The kinds a profile point may have (a table's CSV file is no tracked input of the workflow yet).
 POINT_KINDS = ("ramp", "sinusoidal")
+_CHECK_SPAN_S = 60.0  # span [s] a point's load section is checked on before any run (a minute's record)
 
 
 @dataclass(frozen=True)
@@ -75,6 +83,12 @@ class ProfilePoint:
             raise ParameterError(f"{self.prefix}speed_rpm is required: n(0) [rpm]")
         return from_config(self.parameters, self.speed_rpm, prefix=self.prefix)
 
+    def load(self, span_s: float, seed: np.random.SeedSequence) -> load_torque.LoadTorque:
+        """The point's load fluctuation for a run of ``span_s`` [s] (transient and record) from the run's load
+        stream ``seed`` (:func:`gearlib.core.seeds.load_seed`); constant without a ``load_torque`` section."""
+        return load_torque.from_config(self.parameters.get("load_torque") or {}, span_s, seed,
+                                       prefix=f"{self.prefix}load_torque.")
+
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready ``{"name", "parameters"}`` (workflow params, run metadata)."""
         return {"name": self.name, "parameters": dict(self.parameters)}
@@ -105,6 +119,13 @@ def profile_points(config: dict[str, Any]) -> tuple[ProfilePoint, ...]:
             raise ParameterError(f"grid.profiles.{CONSTANT}: the name is that of the constant-speed points; "
                                  "choose another")
         point.speed_profile()
+        # the keys and ranges of the load now, on a span of the longest record; each run's realised process
+        # is checked when it is drawn (its lowest value, gearlib.dynamics.load_torque.random)
+        if not point.load(_CHECK_SPAN_S, np.random.SeedSequence(0)).is_constant \
+                and config["drive"]["speed_loop_bandwidth_hz"] == 0.0:
+            raise ParameterError(f"drive.speed_loop_bandwidth_hz = 0.0 Hz with a load torque that fluctuates "
+                                 f"({point.prefix}load_torque.kind = random): allowed range (0, {drive.MAX_BANDWIDTH_HZ:g}] Hz; the "
+                                 "ideal drive has no feedback, so the speed would drift")
     return points if grid.get("profile_torques_Nm") else ()
 
 

@@ -66,8 +66,9 @@ from typing import Any
 import numpy as np
 
 from gearlib.core.parameters import GearPair, ParameterError, Shaft, System, check_range
-from gearlib.core.seeds import (BASELINE_KEY, ERRORS_PART, SHAFT_PART, TORQUE_STREAM, case_key, profile_key, run_seed,
-                                specimen_seed)
+from gearlib.core.channels import DEFAULT_CHANNELS, DRIVE_CHANNELS
+from gearlib.core.seeds import (BASELINE_KEY, ERRORS_PART, LOAD_STREAM, SHAFT_PART, TORQUE_STREAM, case_key, profile_key,
+                                run_seed, specimen_seed)
 from gearlib.dynamics.profile_points import ProfilePoint, transient_end_s
 from gearlib.dynamics.record import simulate_record
 from gearlib.dynamics.signal_file import signal_metadata
@@ -285,10 +286,9 @@ def simulate_specimen(
     if sim["speed_profile"]["kind"] != "constant":
         raise ParameterError(f"simulation.speed_profile.kind = {sim['speed_profile']['kind']!r}: a dataset run's speed "
                              "is a point of grid.speed_rpm or a profile point of grid.profiles; allowed: constant")
-    if sim["load_torque"]["kind"] != "constant" or config["drive"]["speed_loop_bandwidth_hz"] != 0.0:
-        raise ParameterError(f"simulation.load_torque.kind = {sim['load_torque']['kind']!r}, drive.speed_loop_bandwidth_hz = "
-                             f"{config['drive']['speed_loop_bandwidth_hz']!r} Hz: the dataset's runs are at the grid's "
-                             "constant loads with the ideal drive; allowed: constant, 0 Hz")
+    if sim["load_torque"]["kind"] != "constant":
+        raise ParameterError(f"simulation.load_torque.kind = {sim['load_torque']['kind']!r}: a dataset run's load is "
+                             "constant or that of its profile point (grid.profiles.<name>.load_torque); allowed: constant")
     speed = profile.speed_profile() if profile is not None else speed_rpm
     if profile is not None and profile.speed_rpm != speed_rpm:
         raise ParameterError(f"speed_rpm = {speed_rpm!r} rpm: a run at profile point {profile.name!r} starts at its "
@@ -307,12 +307,20 @@ def simulate_specimen(
     torque = input_torque_Nm * factor
     transient = (whole_revolutions_s(sim["transient_s"], speed_rpm) if profile is None
                  else transient_end_s(speed, sim["transient_s"]))
+    # a profile run records the speed and load channels too, and its point's load (from its own stream)
+    load = None if profile is None else profile.load(
+        transient + duration_s, run_seed(config["seed"], LOAD_STREAM, crack_depth_mm, input_torque_Nm, speed_rpm,
+                                         specimen, *((BASELINE_KEY,) if baseline else ()), *case_key(case.get("case")),
+                                         *profile_key(profile.name)))
+    channels = DEFAULT_CHANNELS + (DRIVE_CHANNELS if profile is not None else ())
+
     def integrated(length_s: float):
         return simulate(system, excitation.stiffness_N_per_m, input_torque_Nm=torque, speed_rpm=speed,
-                        duration_s=length_s, fs_hz=sim["fs_hz"], transient_s=transient,
+                        duration_s=length_s, fs_hz=sim["fs_hz"], transient_s=transient, channels=channels,
                         step_safety=sim["step_safety"], static_error_m=excitation.static_error_m,
                         table_revolutions=excitation.revolutions, sensor=sensor_config(config),
-                        mesh_angle=sim["mesh_angle"])
+                        mesh_angle=sim["mesh_angle"], load=load,
+                        speed_loop_bandwidth_hz=config["drive"]["speed_loop_bandwidth_hz"])
 
     if profile is not None:  # the period's repeat holds at constant speed only
         signals = integrated(duration_s)

@@ -281,6 +281,17 @@ properties:
                             description: "sinusoidal: the fluctuation's amplitude [rpm], at most speed_rpm"}
             frequency_hz: {type: number, exclusiveMinimum: 0, maximum: 10000,
                            description: "sinusoidal: its frequency [Hz]"}
+            load_torque:
+              type: object
+              additionalProperties: false
+              description: "the point's load torque T_e(t) = T_e0 (1 + r(t)) (gearlib.dynamics.load_torque); absent:
+                constant. A random one needs drive.speed_loop_bandwidth_hz > 0"
+              properties:
+                kind: {enum: [constant, random]}
+                rms_fraction: {type: [number, "null"], minimum: 0, maximum: 0.225,
+                               description: "random: rms of r, a fraction of the mean load T_e0 [1]"}
+                bandwidth_hz: {type: [number, "null"], exclusiveMinimum: 0, maximum: 100000,
+                               description: "random: edge of r's flat power spectral density [Hz]"}
       profile_torques_Nm:
         type: array
         uniqueItems: true
