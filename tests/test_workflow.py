@@ -25,6 +25,7 @@ import pytest
 import yaml
 
 from gearlib.core.io import sha256
+from gearlib.dynamics.profile_points import profile_points
 from gearlib.physics.faults import fault_cases
 from gearlib.signals.features import FEATURE_NAMES
 from gearlib.core.io import read_units
@@ -83,8 +84,12 @@ def noise_levels_of(config):
 def test_dataset_is_complete_and_finite(run, test_config):
     grid, feat = test_config["grid"], test_config["features"]
     cases = fault_cases(test_config)
-    n_runs = (len(test_config["variants"]) * (len(grid["crack_depth_mm"]) + len(cases)) * len(grid["input_torque_Nm"])
-              * len(grid["speed_rpm"]) * test_config["specimens"]["count"])
+    # the operating points: the constant (torque, speed) points and the (torque, profile) points
+    points = (len(grid["input_torque_Nm"]) * len(grid["speed_rpm"])
+              + len(grid["profile_torques_Nm"]) * len(profile_points(test_config)))
+    assert len(profile_points(test_config)) > 0
+    n_runs = (len(test_config["variants"]) * (len(grid["crack_depth_mm"]) + len(cases)) * points
+              * test_config["specimens"]["count"])
     features = pd.read_parquet(run / "data/dataset/features.parquet")
     from gearlib.core.variants import variant_config
     from gearlib.sensors.path import sensor_config
