@@ -25,8 +25,18 @@ def window_counts(features: pd.DataFrame) -> pd.DataFrame:
     names = windows["label"].astype(str)
     if "label_name" in windows.columns:
         names = names + " " + windows["label_name"].astype(str)
-    counts = pd.crosstab([windows["input_torque_Nm"], windows["speed_rpm"]], names.rename("label"))
+    counts = pd.crosstab([windows["input_torque_Nm"], condition_speed(windows)], names.rename("label"))
     return counts.reindex(columns=list(pd.unique(names)))
+
+
+def condition_speed(windows: pd.DataFrame) -> pd.Series:
+    """The speed of each row's operating condition: ``<n> rpm`` at a constant speed, the profile point's name
+    (``ramp``) at a profile point (``profile`` column; a table without it is all constant), constant speeds first."""
+    speed = windows["speed_rpm"].map(lambda n: f"{n:g} rpm")
+    if "profile" in windows.columns:
+        speed = speed.where(windows["profile"] == "constant", windows["profile"])
+    order = sorted(pd.unique(speed), key=lambda s: (not s.endswith(" rpm"), float(s[:-4]) if s.endswith(" rpm") else 0.0, s))
+    return pd.Series(pd.Categorical(speed, categories=order, ordered=True), index=windows.index, name="speed")
 
 
 def counts_figure(features: pd.DataFrame) -> Figure:
@@ -39,8 +49,8 @@ def counts_figure(features: pd.DataFrame) -> Figure:
     x = np.arange(len(counts))
     for i, label in enumerate(counts.columns):
         a.bar(x + (i - (n_labels - 1) / 2) * width, counts[label], width, label=label)
-    a.set_xticks(x, [f"{t:g} N·m\n{n:g} rpm" for t, n in counts.index], fontsize=8)
-    a.set_xlabel("operating condition (input torque T_p, pinion speed n_p)")
+    a.set_xticks(x, [f"{t:g} N·m\n{n}" for t, n in counts.index], fontsize=8)
+    a.set_xlabel("operating condition (input torque T_p, pinion speed n_p or speed profile)")
     a.set_ylabel("windows [-]")
     a.legend(title="label", fontsize=8, loc="center left", bbox_to_anchor=(1.0, 0.5))
     a.grid(axis="y", alpha=0.3)
@@ -119,4 +129,46 @@ def feature_trend_figure(features: pd.DataFrame, names: Sequence[str]) -> Figure
                 a.set_ylabel("median / healthy median [-]", fontsize=8)
     ax[0, -1].legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.0, 1.0))
     fig.suptitle("Feature trends with crack depth, per operating condition")
+    return fig
+
+
+def profile_spectra_figure(frequency: pd.DataFrame, orders: pd.DataFrame, channel_unit: str, mesh_band_hz: tuple,
+                           mesh_order: int, title: str) -> Figure:
+    """A record under a varying speed, its amplitude spectrum beside its order spectrum.
+
+    Parameters
+    ----------
+    frequency : DataFrame
+        ``frequency_Hz`` and ``amplitude`` [channel unit] of the record in time.
+    orders : DataFrame
+        ``order`` and ``amplitude`` of the record order-tracked (:func:`gearlib.signals.order_tracking.order_spectrum`).
+    channel_unit : str
+        The amplitude's unit.
+    mesh_band_hz : (float, float)
+        z1 n_min / 60 and z1 n_max / 60 [Hz]: where the mesh frequency sweeps, shaded on the left.
+    mesh_order : int
+        z1, marked on the right.
+    title : str
+        What the record is.
+    """
+    fig, ax = figure_grid(1, 2, 10.0, 3.4)
+    left, right = ax[0, 0], ax[0, 1]
+    low, high = mesh_band_hz
+    shown = frequency[frequency["frequency_Hz"] <= 2.5 * high]
+    left.semilogy(shown["frequency_Hz"], shown["amplitude"], lw=0.6)
+    left.axvspan(low, high, color="C1", alpha=0.15, label="z1 n(t) / 60 over the record")
+    left.set_xlabel("frequency [Hz]")
+    left.set_ylabel(f"amplitude [{channel_unit}]")
+    left.legend(fontsize=7)
+    shown = orders[orders["order"] <= 2.5 * mesh_order]
+    right.semilogy(shown["order"], shown["amplitude"], lw=0.6)
+    for h in (1, 2):
+        right.axvline(h * mesh_order, color="C1", lw=0.7, ls="--")
+    right.set_xlabel("shaft order [-]")
+    right.set_ylabel(f"amplitude [{channel_unit}]")
+    for a in (left, right):
+        a.grid(alpha=0.3)
+    left.set_title("in time: the mesh line smeared over the speed range", fontsize=9)
+    right.set_title(f"order-tracked: the mesh line at order {mesh_order}", fontsize=9)
+    fig.suptitle(title)
     return fig
