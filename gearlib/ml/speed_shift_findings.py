@@ -53,17 +53,18 @@ def headline_sentences(headline: pd.DataFrame) -> list[str]:
     return out
 
 
-def speed_shift_markdown(tables: Mapping[str, pd.DataFrame], status: str, scfg: SpeedShiftConfig) -> str:
+def speed_shift_markdown(tables: Mapping[str, pd.DataFrame], status: str, scfg: SpeedShiftConfig,
+                         level: int = 2) -> str:
     """The summary's section of the cross-speed protocol (its tables and status,
-    :func:`gearlib.ml.speed_shift.speed_shift_benchmark`)."""
+    :func:`gearlib.ml.speed_shift.speed_shift_benchmark`), its heading at Markdown ``level``."""
     if status != OK:
-        return render("speed_shift.md.j2", ran=False, status=status)
+        return render("speed_shift.md.j2", h="#" * level, ran=False, status=status)
     headline = tables["speed_shift_headline"]
     cells = headline_cells(headline)
     detection = tables["speed_shift_detection"]
     variant = str(headline["variant"].iloc[0]) if len(headline) else ""
-    level = str(detection["noise_level"].iloc[0]) if len(detection) else "the cleanest noise level"
-    return render("speed_shift.md.j2", ran=True, status=status, variant=variant, level=level,
+    noise = str(detection["noise_level"].iloc[0]) if len(detection) else "the cleanest noise level"
+    return render("speed_shift.md.j2", h="#" * level, ran=True, status=status, variant=variant, level=noise,
                   rate=f"{min(scfg.detection.false_alarm_rates):g}", reference=scfg.detection.reference,
                   groups=", ".join(f"`{g}` ({', '.join(f)})" for g, f in scfg.feature_groups.items()),
                   table={"header": list(cells.columns), "rows": cells.to_numpy().tolist()},

@@ -19,21 +19,25 @@ from gearlib.core.templates import render
 from gearlib.data.card import dataset_card
 from gearlib.data.descriptors import card_front_matter, croissant, datapackage
 from gearlib.data.schema import TABLES
-from gearlib.ml.config import BenchmarkConfig, DetectionConfig, FaultConfig
+from gearlib.ml.config import BenchmarkConfig, DetectionConfig, FaultConfig, SpeedShiftConfig
 from gearlib.ml.fault_findings import fault_markdown
 from gearlib.ml.findings import findings_markdown
+from gearlib.ml.speed_shift_findings import speed_shift_markdown
 from gearlib.signals.features import FEATURE_NAMES
 
 
 def benchmark_findings(features_path: str | Path, detection_metrics_path: str | Path, pod_path: str | Path,
-                       benchmark: dict[str, Any], fault_paths: Mapping[str, str | Path] | None = None) -> str:
+                       benchmark: dict[str, Any], fault_paths: Mapping[str, str | Path] | None = None,
+                       speed_shift_paths: Mapping[str, str | Path] | None = None) -> str:
     """The card's section on what the benchmark of these tables found.
 
     The detection-capability tables of the benchmark's ``summary.md``
-    (:func:`gearlib.ml.findings.findings_markdown`), and with ``fault_paths`` (the benchmark's
+    (:func:`gearlib.ml.findings.findings_markdown`), with ``speed_shift_paths`` (its
+    ``speed_shift_*.parquet`` by name, :data:`gearlib.ml.speed_shift.COLUMNS`) its cross-speed section
+    (:func:`gearlib.ml.speed_shift_findings.speed_shift_markdown`), and with ``fault_paths`` (the benchmark's
     ``fault_*.parquet`` by name, :data:`gearlib.ml.fault_types.COLUMNS`) its fault-type section
     (:func:`gearlib.ml.fault_findings.fault_markdown`), one heading level down, after the words of
-    ``gearlib/templates/benchmark_findings.md.j2``.
+    ``gearlib/templates/benchmark_findings.md.j2``: in the summary's order.
 
     Raises
     ------
@@ -42,16 +46,25 @@ def benchmark_findings(features_path: str | Path, detection_metrics_path: str | 
         sha256 differs).
     """
     digest = sha256(features_path)
-    fault_paths = dict(fault_paths or {})
-    for path in (detection_metrics_path, pod_path, *fault_paths.values()):
+    fault_paths, speed_shift_paths = dict(fault_paths or {}), dict(speed_shift_paths or {})
+    for path in (detection_metrics_path, pod_path, *fault_paths.values(), *speed_shift_paths.values()):
         recorded = read_metadata(path).get("dataset_sha256")
         if recorded != digest:
             raise ValueError(f"{path} is the benchmark of features.parquet sha256 {recorded}, not of "
                              f"{features_path} ({digest}): rerun the benchmark")
     section = findings_markdown(pd.read_parquet(detection_metrics_path), pd.read_parquet(pod_path),
                                 DetectionConfig.from_dict(benchmark["detection"], FEATURE_NAMES), level=3)
+    cfg = BenchmarkConfig.from_dict(benchmark)
+    if speed_shift_paths:
+        status = {read_metadata(path)["speed_shift_status"] for path in speed_shift_paths.values()}
+        if len(status) != 1:
+            raise ValueError(f"the speed_shift tables {sorted(speed_shift_paths)} come from different runs: "
+                             f"statuses {sorted(status)}")
+        shift = speed_shift_markdown({name: pd.read_parquet(path) for name, path in speed_shift_paths.items()},
+                                     status.pop(), SpeedShiftConfig.from_dict(cfg.speed_shift, cfg.detection,
+                                                                              FEATURE_NAMES), level=3)
+        section = section.rstrip() + "\n\n" + shift
     if fault_paths:
-        cfg = BenchmarkConfig.from_dict(benchmark)
         faults = fault_markdown({name: pd.read_parquet(path) for name, path in fault_paths.items()},
                                 FaultConfig.from_dict(cfg.faults, cfg.detection, FEATURE_NAMES), level=3)
         section = section.rstrip() + ("\n\n" + faults if faults else "")
@@ -60,7 +73,8 @@ def benchmark_findings(features_path: str | Path, detection_metrics_path: str | 
 
 def write_card(out_dir: str | Path, config: dict[str, Any], detection_metrics_path: str | Path,
                pod_path: str | Path, benchmark: dict[str, Any],
-               fault_paths: Mapping[str, str | Path] | None = None) -> dict[str, Path]:
+               fault_paths: Mapping[str, str | Path] | None = None,
+               speed_shift_paths: Mapping[str, str | Path] | None = None) -> dict[str, Path]:
     """Write the card ``README.md`` (Hugging Face front matter), ``croissant.json`` and
     ``datapackage.json`` (last, with the sha256 of every other file) of the tables in ``out_dir``.
 
@@ -75,8 +89,8 @@ def write_card(out_dir: str | Path, config: dict[str, Any], detection_metrics_pa
         (:func:`benchmark_findings`).
     benchmark : dict
         The ``benchmark`` section of the configuration.
-    fault_paths : mapping of str to path, optional
-        The benchmark's fault-type tables by name (:func:`benchmark_findings`).
+    fault_paths, speed_shift_paths : mapping of str to path, optional
+        The benchmark's fault-type and cross-speed tables by name (:func:`benchmark_findings`).
 
     Returns
     -------
@@ -85,7 +99,8 @@ def write_card(out_dir: str | Path, config: dict[str, Any], detection_metrics_pa
     """
     out = Path(out_dir)
     paths = {name: out / f"{name}.parquet" for name in TABLES}
-    findings = benchmark_findings(paths["features"], detection_metrics_path, pod_path, benchmark, fault_paths)
+    findings = benchmark_findings(paths["features"], detection_metrics_path, pod_path, benchmark, fault_paths,
+                                  speed_shift_paths)
     features, runs = pd.read_parquet(paths["features"]), pd.read_parquet(paths["runs"])
     windows = pd.read_parquet(paths["windows"], columns=["speed_rpm", "profile", "samples"])
     records = pd.read_parquet(paths["records"], columns=["channel", "revolutions_averaged"])

@@ -2,6 +2,7 @@
 # run on them, the card that says what it found (the fault-type benchmark's tables too) and the descriptors holding
 # every file's sha256.
 from gearlib.ml.fault_types import COLUMNS as FAULT_BENCHMARK_TABLES
+from gearlib.ml.speed_shift import COLUMNS as SPEED_SHIFT_TABLES
 
 
 rule dataset:
@@ -29,6 +30,7 @@ rule dataset_card:
         detection_metrics="data/benchmark/detection_metrics.parquet",
         pod="data/benchmark/pod.parquet",
         **{name: f"data/benchmark/{name}.parquet" for name in FAULT_BENCHMARK_TABLES},
+        **{name: f"data/benchmark/{name}.parquet" for name in SPEED_SHIFT_TABLES},
     output:
         card="data/dataset/README.md",
         croissant="data/dataset/croissant.json",
