@@ -9,7 +9,8 @@ grid:
   profiles:
     ramp: {kind: ramp, speed_rpm: 1000.0, end_rpm: 1500.0, start_s: 0.06, ramp_s: 0.8}
     fluctuating: null
-  profile_torques_Nm: [60.0]
+  profile_torques_Nm: [20.0, 60.0]  # two, so that the cross-speed protocol trains on two healthy profile runs
+                                    # with one of the two specimens left out
 
 specimens:
   count: 2

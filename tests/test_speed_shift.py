@@ -183,6 +183,16 @@ def test_a_feature_the_table_lacks_is_refused_before_any_fit():
                                           "realistic")
 
 
+def test_a_domain_too_small_for_its_folds_is_refused_naming_what_to_add():
+    """The tiny grid's case: a profile domain of one healthy run per specimen and two specimens leaves one healthy
+    run to calibrate on once a specimen is out; refused (the threshold needs two), naming the grid key."""
+    small = dict(GRID, specimens=2, torques=(20.0,), speeds=(1000.0,))
+    rows = with_profile(synthetic(seed=0, **GRID)[0], synthetic(seed=1, **small)[0])
+    with pytest.raises(ParameterError, match=r"the profile rows need, with any one specimen left out, two healthy runs"
+                                             r".*\{0: 1, 1: 1\}.*grid.profile_torques_Nm"):
+        speed_shift.speed_shift_benchmark(bench(), shift_config(tasks=["severity"]), rows, "realistic")
+
+
 # ---- the benchmark's other outputs ignore the profile rows ------------------------------------------------
 
 @pytest.fixture(scope="module")

@@ -225,6 +225,9 @@ def test_card_reports_this_runs_benchmark(run):
     assert "#" + headline in found
     best = summary[summary.index("\n#### Best detector per protocol"):summary.index("\n#### Reference")]
     assert best.replace("\n#", "\n##") in found
+    # its cross-speed section, one level down (the tiny grid has a profile point, so the protocol ran)
+    shift = summary[summary.index("## Cross-speed protocol"):summary.index("## Fault types")].strip()
+    assert "the best detector" in shift and "#" + shift.replace("\n#", "\n##") in found
     # and its fault-type section, one level down: detection per fault type and the fault-type classifiers
     faults = summary[summary.index("## Fault types"):]
     per_fault = faults[faults.index("### Detection per fault type"):faults.index("### Fault-type classification")]
@@ -236,16 +239,19 @@ def test_baseline_records_stay_out_of_the_tables_and_each_run_uses_its_own(run, 
     specimen and operating point; no baseline record is a run of the tables; each record is on
     disk; under leave_one_specimen_out every test fold is one specimen."""
     features = pd.read_parquet(run / "data/dataset/features.parquet")
-    expected = (features["variant"] + "-baseline-T" + features["input_torque_Nm"].astype(str) + "-n"
-                + features["speed_rpm"].astype(str) + "-s" + features["specimen"].astype(str))
-    assert (features["baseline_id"] == expected).all()
+    # the speed part of an id: n<speed> at a constant speed, the profile point's name at a profile point
+    speed = ("n" + features["speed_rpm"].astype(str)).where(features["profile"] == "constant", features["profile"])
+    expected = (features["variant"] + "-baseline-T" + features["input_torque_Nm"].astype(str) + "-" + speed
+                + "-s" + features["specimen"].astype(str))
+    assert (features["baseline_id"] == expected).all() and (features["profile"] != "constant").any()
     assert not set(features["baseline_id"]) & set(features["run_id"])
     runs = pd.read_parquet(run / "data/dataset/runs.parquet")
     assert not runs["run_id"].str.contains("baseline").any()
-    for v, T, n, s in features[["variant", "input_torque_Nm", "speed_rpm", "specimen"]].drop_duplicates().itertuples(
-            index=False):
-        record = pd.read_parquet(run / f"data/features/{v}/baseline/input_torque_Nm~{T}/speed_rpm~{n}/specimen_{s}.parquet")
-        assert set(record["run_id"]) == {f"{v}-baseline-T{T}-n{n}-s{s}"}
+    for v, T, n, p, s in features[["variant", "input_torque_Nm", "speed_rpm", "profile", "specimen"]].drop_duplicates(
+            ).itertuples(index=False):
+        point = f"speed_rpm~{n}" if p == "constant" else f"profile~{p}"
+        record = pd.read_parquet(run / f"data/features/{v}/baseline/input_torque_Nm~{T}/{point}/specimen_{s}.parquet")
+        assert set(record["run_id"]) == {f"{v}-baseline-T{T}-{'n' + str(n) if p == 'constant' else p}-s{s}"}
     detections = pd.read_parquet(run / "data/benchmark/detections.parquet")
     loso = detections[detections["folds"] == "leave_one_specimen_out"]
     assert loso.groupby(["variant", "detector", "channel_set", "baseline", "features", "noise_level", "fold"])[

@@ -320,10 +320,14 @@ def speed_shift_benchmark(cfg: BenchmarkConfig, scfg: SpeedShiftConfig, rows: pd
     for dom in DOMAINS:
         in_domain = crack[(crack["run_id"].map(profiles) == CONSTANT) == (dom == CONSTANT)]
         healthy = in_domain[in_domain["crack_depth_mm"] == 0]
-        if healthy["specimen"].nunique() < 2 or (in_domain["crack_depth_mm"] > 0).sum() == 0:
-            raise ParameterError(f"benchmark.speed_shift: the {dom} rows need healthy runs of two specimens or more "
-                                 f"and cracked runs (healthy specimens {sorted(healthy['specimen'].unique())}, "
-                                 f"{int((in_domain['crack_depth_mm'] > 0).sum())} cracked rows)")
+        # each fold leaves a specimen out: a threshold is calibrated on the other specimens' healthy runs (>= 2)
+        per_specimen = healthy.groupby("specimen")["run_id"].nunique()
+        fewest = int((per_specimen.sum() - per_specimen).min()) if per_specimen.size > 1 else 0
+        if fewest < 2 or (in_domain["crack_depth_mm"] > 0).sum() == 0:
+            raise ParameterError(f"benchmark.speed_shift: the {dom} rows need, with any one specimen left out, two "
+                                 f"healthy runs or more, and cracked runs (healthy runs per specimen "
+                                 f"{per_specimen.to_dict()}, {int((in_domain['crack_depth_mm'] > 0).sum())} cracked "
+                                 "rows): more specimens or profile operating points (grid.profile_torques_Nm)")
     crack_tables = _domain_tables(crack, scfg)
     detection = detect_shift(cfg, scfg, crack_tables, profiles, train_domains, variant, n_jobs, log)
     tasks = {"severity": crack_tables} if "severity" in scfg.tasks else {}
