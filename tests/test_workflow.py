@@ -172,8 +172,11 @@ def test_records_hold_every_average_of_every_run_and_the_benchmark_reads_them(ru
     assert sorted(records["revolutions_averaged"].unique()) == list(ladder)
     assert np.isfinite(records[list(FEATURE_NAMES)].to_numpy(float)).all()
     assert records["tsa"].map(len).eq(1024).all()
-    # the grid's speeds hold a whole number of samples in a period: every record repeats it, exactly
-    assert set(runs["record_method"]) == {"periodic"} and runs["periodicity_error"].max() < 1e-9
+    # the grid's speeds hold a whole number of samples in a period: every constant-speed record repeats it,
+    # exactly; a profile run's record is integrated in full
+    constant = runs["profile"] == "constant"
+    assert set(runs.loc[constant, "record_method"]) == {"periodic"} and runs["periodicity_error"].max() < 1e-9
+    assert set(runs.loc[~constant, "record_method"]) == {"full"}
     assert set(runs["record_revolutions"]) == {feat["record_revolutions"]}
     a90 = pd.read_parquet(run / "data/benchmark/averaging_a90.parquet")
     assert set(a90["revolutions_averaged"]) == set(ladder) and set(a90["variant"]) == set(test_config["variants"])
@@ -184,6 +187,7 @@ def test_windows_are_whole_revolutions(run):
     from gearlib.signals.order_tracking import TACHO_MARGIN
 
     windows = pd.read_parquet(run / "data/dataset/windows.parquet")
+    windows = windows[windows["profile"] == "constant"]  # a profile's windows: test_profile_rows_...
     n_rev = windows["fs_hz"] * 60.0 / windows["speed_rpm"]
     tacho = windows["tacho_pulses_s"].notna() if "tacho_pulses_s" in windows else pd.Series(False, windows.index)
     nominal = ~tacho
@@ -267,9 +271,10 @@ def test_profile_rows_and_the_constant_rows_as_without_profile_points(run, test_
     runs = pd.read_parquet(run / "data/dataset/runs.parquet")
     ramp = runs[runs["profile"] == "ramp"]
     cases = 1 + len(fault_cases(test_config)) + len(test_config["grid"]["crack_depth_mm"]) - 1
-    assert len(ramp) == len(test_config["variants"]) * cases * test_config["specimens"]["count"]
+    torques = test_config["grid"]["profile_torques_Nm"]
+    assert len(ramp) == len(test_config["variants"]) * cases * len(torques) * test_config["specimens"]["count"]
     assert set(ramp["record_method"]) == {"full"} and (ramp["speed_rpm"] == 1000.0).all()
-    assert ramp["run_id"].str.contains("-T60.0-ramp-s").all()
+    assert set(ramp["input_torque_Nm"]) == set(torques) and ramp["run_id"].str.contains("-ramp-s").all()
     windows = pd.read_parquet(run / "data/dataset/windows.parquet", columns=["profile", "run_id", "noise_level",
                                                                              "channel", "samples", "window_speed_rpm"])
     for _, one in windows[windows["profile"] == "ramp"].groupby(["run_id", "noise_level", "channel"]):
@@ -334,7 +339,8 @@ def test_killed_run_completes_and_gives_the_same_bytes(run, test_config, tmp_pat
         assert sha256(path) == sha256(run / rel), f"{rel} differs between the two runs"
         compared += 1
     g = test_config["grid"]
-    n = test_config["specimens"]["count"] * len(g["input_torque_Nm"]) * len(g["speed_rpm"])
+    n = test_config["specimens"]["count"] * (len(g["input_torque_Nm"]) * len(g["speed_rpm"])
+                                             + len(g["profile_torques_Nm"]) * len(profile_points(test_config)))
     # stiffness, signals, features, windows and records of one variant and crack depth (q > 0), and
     # the variant's baselines it reads: a signals file and a record per run (the baseline job makes
     # its own healthy stiffness table)
@@ -450,6 +456,8 @@ def test_reports_of_the_tiny_run_hold_every_figure_and_table(run, page, kind):
     figures, tables = getattr(report, f"{kind}_FIGURES"), getattr(report, f"{kind}_TABLES")
     if page == "benchmark":  # the tiny run has tooth faults: the fault-type section too
         figures, tables = figures + report.FAULT_FIGURES, tables + report.FAULT_TABLES
+    if page == "dataset":  # and a profile point: the record of one of its runs
+        figures = figures + (report.PROFILE_FIGURE,)
     for name in figures:
         assert f'id="fig-{name}"' in html_page, name
         assert (run / f"reports/figures/{page}/{name}.png").stat().st_size > 0, name

@@ -240,3 +240,15 @@ FEM_MODEL = crack_model_name({**config, "stiffness": {**config["stiffness"], "me
 def fem_comparison_depths(config):
     """The grid's crack depths above 0, as written there: the PEM-vs-FE comparison of the paper report."""
     return [q for q in config["grid"]["crack_depth_mm"] if float(q) > 0.0]
+
+
+def profile_record():
+    """The signals file the dataset page shows under a varying speed: the healthy run of the first profile
+    point at its first torque, specimen 0, in the first variant with a tachometer (else the first); none
+    without profile points."""
+    if not PROFILE_POINTS:
+        return []
+    tacho = [v for v in config["variants"] if sensor_config(VARIANT_CONFIGS[v]).tachometer]
+    variant = (tacho or config["variants"])[0]
+    torque, point = PROFILE_POINTS[0]
+    return [f"data/signals/{variant}/crack_depth_mm~0.0/input_torque_Nm~{torque}/profile~{point.name}/specimen_0.parquet"]

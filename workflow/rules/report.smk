@@ -6,17 +6,6 @@ from gearlib.report.dataset_page import DATASET_FIGURES, PROFILE_FIGURE
 from gearlib.report.paper_page import PAPER_FIGURES
 
 
-def profile_record():
-    """The signals file the dataset page shows under a varying speed: the healthy run of the first profile
-    point at its first torque, specimen 0, in the first variant with a tachometer (else the first); none
-    without profile points."""
-    if not PROFILE_POINTS:
-        return []
-    tacho = [v for v in config["variants"] if sensor_config(VARIANT_CONFIGS[v]).tachometer]
-    variant = (tacho or config["variants"])[0]
-    torque, point = PROFILE_POINTS[0]
-    return [f"data/signals/{variant}/crack_depth_mm~0.0/input_torque_Nm~{torque}/profile~{point.name}/specimen_0.parquet"]
-
 
 rule report_paper:
     input:
