@@ -251,8 +251,9 @@ def test_the_schemas_hold_no_defaults_and_the_default_config_holds_every_key():
     schema = yaml.safe_load((SCHEMAS / "config.schema.yaml").read_text())
     config = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
     declared = [(path, value) for path, _, value in _walk(schema, config) if path]
-    # benchmark.averaging and benchmark.faults.detection hold only the benchmark.detection keys they replace
-    replacing = ("benchmark.averaging.", "benchmark.faults.detection.")
+    # benchmark.averaging, benchmark.faults.detection and benchmark.speed_shift.detection hold only the
+    # benchmark.detection keys they replace
+    replacing = ("benchmark.averaging.", "benchmark.faults.detection.", "benchmark.speed_shift.detection.")
     assert [path for path, value in declared if value is KeyError and not path.startswith(replacing)] == []
     assert len(declared) > 100
 

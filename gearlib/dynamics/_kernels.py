@@ -27,16 +27,11 @@ radian of pinion angle [1/rad], gain the same per radian of theta2 (0 at the nom
 theta_ref = theta2s [rad] and inertia the generalised forces per unit dOmega/dt [N·m s²/rad]
 (the torsions only: the loops add none to the translations). Which of ``knots`` and ``sine`` is
 None is a type numba compiles for: each profile kind gets a loop of its own, free of the others'
-branches (a run-time switch between them cost ~20 % of a step). Two more optional arguments,
-None by default and pruned alike (:meth:`gearlib.dynamics.model.Model.drive_args`)::
-
-    load = (load_table, load_rate) or None     # a load torque that fluctuates
-    drive = (k_i / J_1, k_p / J_1) or None     # the drive's speed loop
-
-with load_table the fluctuation dT_e [N·m] of the load on disk 6 at load_rate samples per second,
-periodic, interpolated linearly at each stage's time (and subtracted from the constant force
--T_e0 on theta6), and k_i [N·m/rad], k_p [N·m·s/rad] the speed loop's spring and damper from
-theta1 to the ground over disk 1's inertia J_1 [kg·m²] (:mod:`gearlib.dynamics.drive`).
+branches (a run-time switch between them cost ~20 % of a step). Two more, None by default and
+pruned alike (:meth:`gearlib.dynamics.model.Model.drive_args`): ``load = (table, rate)``, the load's
+periodic fluctuation dT_e [N·m] on disk 6 at ``rate`` samples per second, read linearly at each
+stage's time; ``drive = (k_i / J_1, k_p / J_1)``, the speed loop's spring [N·m/rad] and damper
+[N·m·s/rad] from theta1 to the ground over disk 1's inertia [kg·m²] (:mod:`gearlib.dynamics.drive`).
 
 All kernels live in this one module: numba's on-disk cache of a function is not invalidated
 when an inlined helper in another file changes.
@@ -51,8 +46,7 @@ from numba import njit
 DISP, VEL, ACC, DTE, MESH_FORCE = 0, 1, 2, 3, 4
 N_COORD = 12  # coordinates of the 12-DOF model
 PINION_TORSION = 7  # index of theta2 in the state (gearlib.dynamics.model.DOF_NAMES)
-DRIVE_TORSION = 6  # theta1, where the drive's speed loop acts
-LOAD_TORSION = 11  # theta6, where the load torque acts
+DRIVE_TORSION, LOAD_TORSION = 6, 11  # theta1, where the drive's speed loop acts; theta6, where the load does
 # fused multiply-add only (no reordering, no finite-math assumptions): ~8 % faster steps.
 # The helpers are inlined by numba itself (inline="always"), which lets it drop the reference
 # counting of the parameter arrays at every call: ~35 % faster steps.
@@ -214,11 +208,7 @@ def _driven_force(force, inertia, a, out):
 
 @njit(cache=True, fastmath=_FLAGS, inline="always")
 def _load_force(force, inertia, a, t, load, out):
-    """out[theta6] = its constant force and inertial torque less the load's fluctuation dT_e(t), if ``load``.
-
-    ``load`` = (table [N·m], rate [1/s]) is looked up periodically as the mesh tables are
-    (:func:`mesh_excitation` of the table with itself).
-    """
+    """out[theta6] = its force and inertial torque less dT_e(t), if ``load`` (read as the mesh tables are)."""
     if load is not None:
         table, rate = load
         d = LOAD_TORSION
