@@ -242,6 +242,17 @@ def test_features_report_json_and_text(signal_file):
     assert "kurtosis" in text and "acc_y2" in text and "unit" in text
 
 
+def test_features_report_leaves_out_the_drive_channels(tmp_path):
+    """A file of `gearlib simulate` with a drive's speed and load: they are not vibration, so no indicators."""
+    n = 6000
+    df = pd.DataFrame({"time_s": np.arange(n) / FS, "acc_y2": gear_window(n, seed=1),
+                       "speed_rpm_actual": np.full(n, SPEED), "load_torque_Nm": np.full(n, 100.0)})
+    meta = {"speed_rpm": SPEED, "teeth_pinion": Z1, "teeth_gear": Z2, "fs_hz": FS, "crack_depth_m": 0.0}
+    path = write_parquet(df, tmp_path / "drive.parquet", meta, {"time_s": "s", "acc_y2": "m/s^2",
+                                                                 "speed_rpm_actual": "rpm", "load_torque_Nm": "N m"})
+    assert list(json.loads(features_report(path, as_json=True))) == ["acc_y2"]
+
+
 def test_features_report_gives_the_units_of_the_file(signal_file):
     """The channel's unit from the file (m/s^2 here) in place of [x]; a key when channels differ."""
     rows = {line.split()[0]: line.split()[1] for line in features_report(signal_file, channel="acc_y2").splitlines()[1:]}

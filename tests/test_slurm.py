@@ -127,19 +127,25 @@ def local_run(tmp_path_factory):
     return cwd
 
 
+# The tiny grid's 12 runs per variant and crack depth (or fault case) cut into jobs of 6: two simulate jobs each.
+RUNS_PER_JOB = 6
+
+
 def test_profile_on_slurm_gives_the_local_bytes_and_survives_scancel(cluster, local_run, tmp_path):
-    """Tiny grid through the profile; one group job is killed by scancel part-way and resubmitted."""
+    """Tiny grid through the profile, its simulate stage cut into jobs of RUNS_PER_JOB runs (the local run: one
+    job per crack depth); one simulate job is killed by scancel part-way and resubmitted."""
     cwd = copy_workflow(tmp_path / "wf")
+    (cwd / "config/chunks.yaml").write_text(f"jobs:\n  runs_per_job: {RUNS_PER_JOB}\n")
     log = open(tmp_path / "snakemake.log", "w")
-    cmd = [sys.executable, "-m", "snakemake", TARGET, "--configfile", "config/test.yaml",
+    cmd = [sys.executable, "-m", "snakemake", TARGET, "--configfile", "config/test.yaml", "config/chunks.yaml",
            "--profile", "profiles/slurm", *LOCAL_CLUSTER]
     started = time.monotonic()
     proc = subprocess.Popen(cmd, cwd=cwd, stdout=log, stderr=subprocess.STDOUT)
     killed = None
     try:
-        # Kill the first group job once it has written a signal file (a run part-way through).
+        # Kill the first simulate job seen running once a signal file is written (a job part-way through).
         while killed is None and proc.poll() is None and time.monotonic() - started < 900:
-            running = [r for r in records(cwd) if r["comment"].startswith("rule_depth") and r["state"] == "RUNNING"]
+            running = [r for r in records(cwd) if r["comment"].startswith("rule_simulate_") and r["state"] == "RUNNING"]
             if running and any((cwd / "data/signals").rglob("*.parquet")):
                 killed = running[0]["id"]
                 subprocess.run(["scancel", killed], check=True)
@@ -153,41 +159,41 @@ def test_profile_on_slurm_gives_the_local_bytes_and_survives_scancel(cluster, lo
     text = (tmp_path / "snakemake.log").read_text()
     print(f"SLURM run: {time.monotonic() - started:.0f} s")
     assert proc.returncode == 0, text[-4000:]
-    assert killed is not None, "no group job was seen running"
+    assert killed is not None, "no simulate job was seen running"
 
-    # The same bytes as the local run: every signal, feature and window file and the dataset.
+    # The same bytes as the local run, whose simulate stage is one job per crack depth and fault case: every
+    # signal, feature and window file and the dataset.
     assert dataset_files(cwd) == dataset_files(local_run)
 
-    # Grouped as the profile says: one submission per crack depth (its stiffness job and the
-    # simulate job of each variant) and per tooth fault case (its table and its simulate jobs), running
-    # one job at a time (`cores`): CPUs, memory and the runtimes in series.
+    # Submitted as the profile says: each simulate job alone, asking for its 2 threads, the default memory and
+    # runtime; each crack depth's stiffness job in its group.
     profile = yaml.safe_load((ROOT / "profiles/slurm/config.yaml").read_text())
-    assert {"stiffness=depth", "simulate=depth", "fault_stiffness=depth", "simulate_fault=depth"} <= set(profile["groups"])
-    cores, mem_mb = profile["cores"], profile["default-resources"]["mem_mb"]
+    assert "stiffness=depth" in profile["groups"] and not [g for g in profile["groups"] if "simulate" in g]
     test_config = load_config(ROOT / "config/test.yaml")
-    variants = test_config["variants"]
-    resources = profile["set-resources"]
-    depths, cases = test_config["grid"]["crack_depth_mm"], fault_cases(test_config)
-    cpus = min(cores, 2)  # the most threads of a rule in the group: simulate's 2
-    expected = {
-        "rule_depth_simulate_stiffness": (cpus, f"{cpus * mem_mb}M", resources["stiffness"]["runtime"]
-                                          + len(variants) * resources["simulate"]["runtime"]),
-        "rule_depth_fault_stiffness_simulate_fault": (cpus, f"{cpus * mem_mb}M", resources["fault_stiffness"]["runtime"]
-                                                      + len(variants) * resources["simulate_fault"]["runtime"])}
+    variants, depths = test_config["variants"], test_config["grid"]["crack_depth_mm"]
+    cases = fault_cases(test_config)
+    grid = test_config["grid"]
+    points = (len(grid["input_torque_Nm"]) * len(grid["speed_rpm"])
+              + len(grid["profile_torques_Nm"]) * sum(p is not None for p in grid["profiles"].values()))
+    chunks = math.ceil(points * test_config["specimens"]["count"] / RUNS_PER_JOB)
+    assert chunks > 1
+    defaults = profile["default-resources"]
     jobs = records(cwd)
-    groups = [r for r in jobs if r["comment"] in expected]
-    assert not [r for r in jobs if r["comment"].startswith(("rule_simulate", "rule_stiffness", "rule_fault_stiffness"))]
-    killed_row = next(r for r in groups if r["id"] == killed)
-    assert killed_row["state"] == "CANCELLED"
-    finished = [r for r in groups if r["id"] != killed]
-    assert all(r["state"] == "COMPLETED" for r in finished)
-    assert sorted(r["comment"] for r in finished) == sorted(
-        ["rule_depth_simulate_stiffness"] * len(depths) + ["rule_depth_fault_stiffness_simulate_fault"] * len(cases))
-    assert all((int(r["cpus"]), r["mem"], time_limit_minutes(r["time_limit"])) == expected[r["comment"]]
-               for r in groups)
-    # The killed submission came back once: one more submission than crack depths and fault cases.
-    assert len(groups) == len(depths) + len(cases) + 1
-    assert text.count("Group job depth") == len(depths) + len(cases) + 1
+    simulate = [r for r in jobs if r["comment"].startswith(("rule_simulate_", "rule_baseline_"))]
+    assert all((int(r["cpus"]), r["mem"], time_limit_minutes(r["time_limit"]))
+               == (profile["cores"], f"{defaults['mem_mb']}M", defaults["runtime"]) for r in simulate)
+    assert next(r for r in simulate if r["id"] == killed)["state"] == "CANCELLED"
+    finished = [r["comment"] for r in simulate if r["id"] != killed]
+    assert all(r["state"] == "COMPLETED" for r in simulate if r["id"] != killed)
+    kinds = [re.match(r"rule_(simulate|simulate_fault|baseline)_(\d+)_wildcards_", c) for c in finished]
+    assert all(kinds) and {int(k[2]) for k in kinds} == set(range(chunks))
+    per_rule = {kind: sum(k[1] == kind for k in kinds) for kind in ("simulate", "simulate_fault", "baseline")}
+    assert per_rule == {"simulate": len(variants) * len(depths) * chunks,
+                        "simulate_fault": len(variants) * len(cases) * chunks, "baseline": len(variants) * chunks}
+    assert sorted(r["comment"] for r in jobs if "stiffness" in r["comment"] and "fault" not in r["comment"]) \
+        == ["rule_depth_stiffness"] * len(depths)
+    # The killed submission came back once.
+    assert len(simulate) == sum(per_rule.values()) + 1
     assert "Trying to restart job" in text
 
 

@@ -303,6 +303,22 @@ def test_second_run_has_nothing_to_do(run):
     assert "Nothing to be done" in proc.stdout + proc.stderr
 
 
+def test_large_grid_plans_more_simulate_jobs_than_crack_depths(tmp_path):
+    """config/large.yaml: 5 torques x 5 speeds and 2 profile points at one torque, 5 specimens: 135 runs per variant
+    and crack depth, cut into jobs of at most jobs.runs_per_job = 64: three of 45 per variant and depth."""
+    cwd = copy_workflow(tmp_path / "large")
+    proc = snakemake(cwd, "--configfile", "config/large.yaml", "--dry-run", "--quiet", "rules")
+    counts = {line.split()[0]: int(line.split()[1]) for line in proc.stdout.splitlines()
+              if len(line.split()) == 2 and line.split()[1].isdigit()}
+    large = yaml.safe_load((ROOT / "config/large.yaml").read_text())
+    depths, variants = len(large["grid"]["crack_depth_mm"]), 2
+    assert {r: n for r, n in counts.items() if r.startswith("simulate_") and "fault" not in r} == {
+        "simulate_0": variants * depths, "simulate_1": variants * depths, "simulate_2": variants * depths}
+    assert sum(n for r, n in counts.items() if r.startswith("simulate_")) > depths
+    assert {r: n for r, n in counts.items() if r.startswith("baseline_")} == {f"baseline_{j}": variants for j in range(3)}
+    assert counts["stiffness"] == depths  # the tables are still one job per crack depth
+
+
 def test_crack_model_variants_get_their_own_stiffness_tables(run):
     """config/crack-models.yaml adds the idealised gears under the FE crack: their jobs read their
     own crack model's tables, the default variants' outputs stay up to date."""

@@ -13,6 +13,8 @@ DEFAULT_CHANNELS = ("acc_y1", "acc_y3", "acc_y4", "acc_y6", "acc_y2", "acc_y5", 
 DRIVE_CHANNELS = ("speed_rpm_actual", "load_torque_Nm")
 #: Channels of the sensor path (gearlib.sensors), added after the requested ones when it is on.
 SENSOR_CHANNELS = ("acc_housing", "tacho")
+#: Columns of a signals file that are not vibration: the time, the tacho's pulse train and the drive's channels.
+NOT_VIBRATION = ("time_s", "tacho", *DRIVE_CHANNELS)
 
 _UNITS = {
     ("disp", "y"): "m", ("vel", "y"): "m/s", ("acc", "y"): "m/s^2",

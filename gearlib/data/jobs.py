@@ -13,10 +13,12 @@ from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 from typing import Any, Sequence
 
+import numpy as np
 import pandas as pd
 
 from gearlib.core.channels import channel_unit
 from gearlib.core.io import read_metadata, read_units, write_parquet
+from gearlib.core.parameters import ParameterError
 from gearlib.data.runs import baseline_id, baseline_record, read_record, run_id, write_run_tables
 from gearlib.data.schema import baseline_record_units
 from gearlib.dynamics.profile_points import ProfilePoint, transient_end_s
@@ -25,6 +27,24 @@ from gearlib.dynamics.variation import simulate_runs
 from gearlib.physics.faults import FaultCase
 from gearlib.sensors.path import sensor_config
 from gearlib.signals.windows import profile_record_s, record_spans_s
+
+
+def job_chunks(n_runs: int, runs_per_job: int) -> list[range]:
+    """The runs of each job when ``n_runs`` runs sharing one stiffness table are cut into jobs of at most
+    ``runs_per_job``: the fewest jobs, of even size (their sizes differ by at most one), each a
+    range of indices into the runs in their order.
+
+    Raises
+    ------
+    ParameterError
+        If ``runs_per_job`` (``jobs.runs_per_job``) is below 1.
+    """
+    if runs_per_job < 1:
+        raise ParameterError(f"jobs.runs_per_job = {runs_per_job} must be at least 1")
+    if n_runs < 1:
+        return []
+    bounds = np.linspace(0, n_runs, -(-n_runs // runs_per_job) + 1).round().astype(int)
+    return [range(a, b) for a, b in zip(bounds[:-1], bounds[1:])]
 
 
 def job_runs(simulation_config: dict[str, Any], crack_depth_mm: float, runs: Sequence[tuple],

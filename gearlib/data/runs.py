@@ -18,7 +18,7 @@ from typing import Any, Iterable, Sequence
 import numpy as np
 import pandas as pd
 
-from gearlib.core.channels import DRIVE_CHANNELS
+from gearlib.core.channels import DRIVE_CHANNELS, NOT_VIBRATION
 from gearlib.core.io import read_metadata, read_units, write_parquet
 from gearlib.core.parameters import ParameterError
 from gearlib.data.schema import WINDOW_UNITS, feature_units, record_units, window_write_options
@@ -134,7 +134,7 @@ def _noisy_record(signals: pd.DataFrame, run: dict[str, Any], config: dict[str, 
     fs = float(run["fs_hz"])
     speed = float(run["speed_rpm"])
     sensor = sensor_config(config)
-    channels = ([c for c in signals.columns if c not in ("time_s", "tacho", *DRIVE_CHANNELS)] if channels is None
+    channels = ([c for c in signals.columns if c not in NOT_VIBRATION] if channels is None
                 else list(channels))
     revolutions, count = feat_cfg["revolutions_per_window"], feat_cfg["windows_per_run"]
     if sensor.tachometer or "profile" in run:

@@ -200,6 +200,45 @@ def _check_names(what: str, names: Sequence[str], allowed: Sequence[str]) -> Non
         raise ParameterError(f"benchmark {what}: {bad} not in the allowed {tuple(allowed)}")
 
 
+def _section(name: str, section: dict | None, cls: type) -> dict:
+    """The ``benchmark.<name>`` section with the keys it omits (``None``: every key) taken from the default
+    configuration's (:func:`default_section`); a key that is not a field of the dataclass ``cls`` is refused."""
+    section = dict(section or {})
+    known = set(cls.__dataclass_fields__)
+    bad = sorted(set(section) - known)
+    if bad:
+        raise ParameterError(f"benchmark.{name}: unknown keys {bad}; allowed {sorted(known)}")
+    return {**default_section()[name], **section}
+
+
+def _name_lists(name: str, section: dict, allowed: dict[str, tuple[str, ...]]) -> dict[str, tuple[str, ...]]:
+    """The lists of names of ``section`` (``benchmark.<name>``) that ``allowed`` keys, as tuples: each must hold
+    at least one name, every one of ``allowed[key]``."""
+    names = {key: tuple(section[key]) for key in allowed}
+    for key, options in allowed.items():
+        if not names[key]:
+            raise ParameterError(f"benchmark.{name}.{key}: at least one is needed, of {options}")
+        _check_names(f"{name}.{key}", names[key], options)
+    return names
+
+
+def _laid_detection(name: str, stage: str, detection: dict | None, section: dict,
+                    feature_names: Sequence[str]) -> "DetectionConfig":
+    """``benchmark.detection`` (``detection``) with the ``detection`` keys of ``section`` (``benchmark.<name>``)
+    laid over it; a supervised model of the order spectra or raw windows, which ``stage`` does not compute, is
+    refused."""
+    try:
+        det = DetectionConfig.from_dict({**(detection or {}), **(section["detection"] or {})}, feature_names)
+    except ParameterError as err:
+        raise ParameterError(f"benchmark.{name}.detection (laid over benchmark.detection): {err}") from None
+    raw = [m for m in det.supervised if m in (*SPECTRUM_MODELS, *WINDOW_MODELS)]
+    if raw:
+        raise ParameterError(f"benchmark.{name}.detection.supervised: {raw} need the order spectra or raw windows, "
+                             f"which {stage} does not compute; allowed: "
+                             f"{[m for m in SUPERVISED if m not in (*SPECTRUM_MODELS, *WINDOW_MODELS)]}")
+    return det
+
+
 # ---------------------------------------------------------------------------------------------
 # The detection benchmark
 # ---------------------------------------------------------------------------------------------
@@ -230,12 +269,7 @@ class DetectionConfig:
         The keys it omits (``None``: every key) are those of the default configuration's
         ``benchmark.detection`` (:func:`default_section`).
         """
-        section = dict(section or {})
-        known = {f for f in cls.__dataclass_fields__}
-        bad = sorted(set(section) - known)
-        if bad:
-            raise ParameterError(f"benchmark.detection: unknown keys {bad}; allowed {sorted(known)}")
-        section = {**default_section()["detection"], **section}
+        section = _section("detection", section, cls)
         cfg = cls(**{k: (tuple(v) if isinstance(v, list) else v) for k, v in section.items()})
         for what, names, allowed in (("indicators", cfg.indicators, tuple(feature_names)),
                                      ("one_class", cfg.one_class, ONE_CLASS),
@@ -303,33 +337,15 @@ class FaultConfig:
         """Validate the section; the keys it omits are those of the default configuration's
         ``benchmark.faults`` (:func:`default_section`), and its ``detection`` keys replace those of
         ``detection`` (the ``benchmark.detection`` section)."""
-        section = dict(section or {})
-        known = {f for f in cls.__dataclass_fields__}
-        bad = sorted(set(section) - known)
-        if bad:
-            raise ParameterError(f"benchmark.faults: unknown keys {bad}; allowed {sorted(known)}")
-        section = {**default_section()["faults"], **section}
-        names = {k: tuple(section[k]) for k in ("models", "protocols", "severity_protocols")}
-        for key, allowed in (("models", FAULT_MODELS), ("protocols", PROTOCOLS), ("severity_protocols", PROTOCOLS)):
-            if not names[key]:
-                raise ParameterError(f"benchmark.faults.{key}: at least one is needed, of {allowed}")
-            wrong = [n for n in names[key] if n not in allowed]
-            if wrong:
-                raise ParameterError(f"benchmark.faults.{key}: {wrong} not in the allowed {allowed}")
+        section = _section("faults", section, cls)
+        names = _name_lists("faults", section, {"models": FAULT_MODELS, "protocols": PROTOCOLS,
+                                                "severity_protocols": PROTOCOLS})
         levels = section["detection_noise_levels"]
         if levels not in ("clean", "all"):
             raise ParameterError(f"benchmark.faults.detection_noise_levels must be 'clean' or 'all', got {levels!r}")
         grids = dict(section["grids"] or {})
         _check_grids(grids, "faults.grids")
-        try:
-            det = DetectionConfig.from_dict({**(detection or {}), **(section["detection"] or {})}, feature_names)
-        except ParameterError as err:
-            raise ParameterError(f"benchmark.faults.detection (laid over benchmark.detection): {err}") from None
-        raw = [m for m in det.supervised if m in (*SPECTRUM_MODELS, *WINDOW_MODELS)]
-        if raw:
-            raise ParameterError(f"benchmark.faults.detection.supervised: {raw} need the order spectra or raw windows "
-                                 "of every fault, which the fault-type benchmark does not compute; allowed: "
-                                 f"{[m for m in SUPERVISED if m not in (*SPECTRUM_MODELS, *WINDOW_MODELS)]}")
+        det = _laid_detection("faults", "the fault-type benchmark", detection, section, feature_names)
         return cls(detection=det, detection_noise_levels=levels, grids=grids, **names)
 
 
@@ -379,18 +395,9 @@ class SpeedShiftConfig:
         """Validate the section; the keys it omits are those of the default configuration's
         ``benchmark.speed_shift`` (:func:`default_section`), and its ``detection`` keys replace those of
         ``detection`` (the ``benchmark.detection`` section)."""
-        section = dict(section or {})
-        known = {f for f in cls.__dataclass_fields__}
-        bad = sorted(set(section) - known)
-        if bad:
-            raise ParameterError(f"benchmark.speed_shift: unknown keys {bad}; allowed {sorted(known)}")
-        section = {**default_section()["speed_shift"], **section}
-        names = {k: tuple(section[k]) for k in ("directions", "tasks", "models")}
-        for key, allowed in (("directions", tuple(DIRECTIONS)), ("tasks", SPEED_SHIFT_TASKS),
-                             ("models", FAULT_MODELS)):
-            if not names[key]:
-                raise ParameterError(f"benchmark.speed_shift.{key}: at least one is needed, of {allowed}")
-            _check_names(f"speed_shift.{key}", names[key], allowed)
+        section = _section("speed_shift", section, cls)
+        names = _name_lists("speed_shift", section, {"directions": tuple(DIRECTIONS), "tasks": SPEED_SHIFT_TASKS,
+                                                     "models": FAULT_MODELS})
         groups = dict(section["feature_groups"] or {})
         _check_names("speed_shift.feature_groups", tuple(groups), tuple(FEATURE_GROUPS))
         if not groups:
@@ -404,17 +411,9 @@ class SpeedShiftConfig:
             _check_names(f"speed_shift.feature_groups.{group}", tuple(features), allowed)
         grids = dict(section["grids"] or {})
         _check_grids(grids, "speed_shift.grids")
-        try:
-            det = DetectionConfig.from_dict({**(detection or {}), **(section["detection"] or {})}, feature_names)
-        except ParameterError as err:
-            raise ParameterError(f"benchmark.speed_shift.detection (laid over benchmark.detection): {err}") from None
+        det = _laid_detection("speed_shift", "the cross-speed protocol", detection, section, feature_names)
         if det.folds != ("leave_one_specimen_out",) or det.feature_sets != ("standard",):
             raise ParameterError("benchmark.speed_shift.detection: folds must be [leave_one_specimen_out] (a held-out "
                                  "specimen tested in both domains) and feature_sets [standard], got "
                                  f"{list(det.folds)} and {list(det.feature_sets)}")
-        raw = [m for m in det.supervised if m in (*SPECTRUM_MODELS, *WINDOW_MODELS)]
-        if raw:
-            raise ParameterError(f"benchmark.speed_shift.detection.supervised: {raw} need the order spectra or raw "
-                                 "windows, which the cross-speed protocol does not compute; allowed: "
-                                 f"{[m for m in SUPERVISED if m not in (*SPECTRUM_MODELS, *WINDOW_MODELS)]}")
         return cls(feature_groups={g: tuple(f) for g, f in groups.items()}, grids=grids, detection=det, **names)

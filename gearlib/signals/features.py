@@ -29,6 +29,7 @@ import pandas as pd
 
 from gearlib.signals import condition_indicators as ci
 from gearlib.signals.indices import NULL_RTOL, TIME_DOMAIN_UNITS, as_signal, time_domain_indices
+from gearlib.core.channels import NOT_VIBRATION
 from gearlib.core.io import read_metadata, read_units
 from gearlib.core.parameters import ParameterError, check_range
 from gearlib.signals.spectrum import (
@@ -363,7 +364,7 @@ def baseline_reference(windows: Sequence[dict], matching: Sequence[bool]) -> Bas
 
 
 def _signal_channels(df: pd.DataFrame) -> list[str]:
-    return [c for c in df.columns if c not in ("time_s", "tacho")]
+    return [c for c in df.columns if c not in NOT_VIBRATION]
 
 
 def features_report(path: str | Path, channel: str | None = None, as_json: bool = False) -> str:

@@ -8,27 +8,25 @@
 # time with the nodes and limits of its partition (sinfo) and stops if one can never start.
 executor: slurm
 jobs: 100                       # jobs queued or running at once
-cores: 1                        # the most CPUs one submission asks for (and any job's threads)
+cores: 2                        # the most CPUs one submission asks for: a simulate job's 2 threads
 latency-wait: 60                # seconds to wait for outputs to appear on the shared file system
 retries: 1                      # resubmit a job once (e.g. after a node failure or scancel)
 rerun-incomplete: true
 printshellcmds: true
 
+# Resources are per rule name; the simulate jobs' rules are simulate_<j>, simulate_fault_<j> and baseline_<j>
+# (j = 0, 1, ...: one per job of jobs.runs_per_job runs, workflow/rules/simulate.smk), which the defaults serve.
 default-resources:
   # slurm_account: "my_account"
   # slurm_partition: "short"
-  runtime: 10                   # minutes
-  mem_mb: 1000
+  runtime: 10                   # minutes: a simulate job of 64 runs takes about 1 min of wall time on 2 CPUs
+  mem_mb: 2000                  # a simulate job's two processes hold a run's record each
 
 set-resources:
   stiffness:
     runtime: 3                  # a job takes about 3 s (1 s of it start-up)
-  simulate:
-    runtime: 10                 # every run of one variant and crack depth: about 15 s on the default grid (27 runs)
   fault_stiffness:
     runtime: 3                  # a job takes 3 to 9 s
-  simulate_fault:
-    runtime: 10                 # every run of one variant and tooth fault: as a crack depth's
   dataset:
     mem_mb: 4000                # holds every window of the dataset in memory
     runtime: 20
@@ -37,18 +35,12 @@ set-resources:
   report_benchmark:
     mem_mb: 4000
 
-# A stiffness job takes seconds, and the simulate jobs of its crack depth (one per variant, every
-# run of that variant and depth: signals, features, windows) need its table: they (and fem_crack,
-# with stiffness.method: fem) form one submission per crack depth, so the default grid's 18 short
-# jobs (2 variants) become 6 SLURM jobs (the baseline job of each variant, lone, makes its own
-# healthy table so that the q = 0 group does not depend on itself). The plugin runs a submission's jobs one after another
-# (--jobs 1), so it needs one CPU: `cores: 1` makes Snakemake ask for 1 CPU, 1000 MB and the
-# runtimes of its jobs in series (3 + 2 x 10 = 23 minutes). Without it a submission asks for the CPUs of all the jobs it could run
-# at once (a group of 9 grid points asked for 9 CPUs), more than a small node may have, and SLURM
-# leaves it pending for ever; the pre-flight check (workflow/rules/cluster.smk) now says so.
+# Every simulate job (the runs of jobs.runs_per_job of one variant and crack depth or fault case) is a submission of
+# its own, asking for its 2 threads, so a grid of more jobs than crack depths spreads over as many nodes. A crack
+# depth's stiffness table (with stiffness.method: fem, after its fem_crack job) takes seconds: the two are one
+# submission per crack depth. Without `cores: 2` a submission asks for the CPUs of all the jobs it could run at
+# once, more than a small node may have, and SLURM leaves it pending for ever; the pre-flight check
+# (workflow/rules/cluster.smk) says so before anything is submitted.
 groups:
   - fem_crack=depth
   - stiffness=depth
-  - simulate=depth
-  - fault_stiffness=depth       # likewise one submission per tooth fault case: its table and its simulate jobs
-  - simulate_fault=depth

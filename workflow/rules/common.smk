@@ -9,6 +9,7 @@ from gearlib.core.channels import DEFAULT_CHANNELS
 from gearlib.sensors.housing import check_resonances
 from gearlib.core.parameters import ParameterError
 from gearlib.core.variants import variant_config
+from gearlib.data.jobs import job_chunks
 from gearlib.sensors.path import sensor_config
 from gearlib.physics.faults import fault_cases
 from gearlib.dynamics.profile_points import profile_points
@@ -101,14 +102,17 @@ paramspace = Paramspace(grid_table(config))
 SPECIMENS = list(range(config["specimens"]["count"]))
 
 
-# A simulate job covers every operating point (torque, speed) and specimen of one variant and crack depth,
-# which share its stiffness table, so that its work outweighs its start-up (Python, imports,
-# numba's cache): (input torque, speed) of each point, in the grid's order.
+# The runs of one variant and crack depth (or tooth fault case), which share its stiffness table: every operating
+# point (torque, speed) and specimen: (input torque, speed) of each point, in the grid's order.
 POINTS = list(dict.fromkeys((T, n) for _, T, n in grid_table(config).itertuples(index=False)))
 # The profile points of grid.profiles (gearlib.dynamics.profile_points; each checked here, before any job), each at
-# every torque of grid.profile_torques_Nm: (input torque, point), after the constant points in the same jobs.
+# every torque of grid.profile_torques_Nm: (input torque, point), after the constant points.
 PROFILE_POINTS = [(float(T), point) for point in profile_points(config)
                   for T in sorted(config["grid"].get("profile_torques_Nm") or [])]
+# Those runs cut into simulate jobs of at most jobs.runs_per_job (gearlib.data.jobs.job_chunks), so that a job's
+# work outweighs its start-up (Python, imports, numba's cache) and the number of jobs grows with the grid: each
+# job's runs as a range of indices into crack_depth_runs(). A variant's baseline records are cut the same way.
+JOB_CHUNKS = job_chunks((len(POINTS) + len(PROFILE_POINTS)) * len(SPECIMENS), config["jobs"]["runs_per_job"])
 
 
 def point_directories():
@@ -118,28 +122,60 @@ def point_directories():
             + [f"input_torque_Nm~{T}/profile~{point.name}" for T, point in PROFILE_POINTS])
 
 
-def per_crack_depth(pattern):
+def per_crack_depth(pattern, chunk=None):
     """One path per operating point and specimen of a crack depth: ``pattern`` with ``{point}``
-    (:func:`point_directories`) and ``{specimen}`` filled, ``{variant}`` and ``{crack_depth_mm}`` left."""
-    return [pattern.replace("{point}", point).replace("{specimen}", str(s))
-            for point in point_directories() for s in SPECIMENS]
+    (:func:`point_directories`) and ``{specimen}`` filled, ``{variant}`` and ``{crack_depth_mm}`` left; only
+    the runs of ``chunk`` (a range of :data:`JOB_CHUNKS`), if given."""
+    paths = [pattern.replace("{point}", point).replace("{specimen}", str(s))
+             for point in point_directories() for s in SPECIMENS]
+    return paths if chunk is None else paths[chunk.start:chunk.stop]
 
 
-def crack_depth_runs():
-    """(input torque [N·m], speed [rpm], specimen) of each run of a job, as per_crack_depth orders them; a
-    profile point's runs add the point (gearlib.dynamics.profile_points.ProfilePoint.to_dict), their speed
-    its n(0)."""
-    return ([(T, n, s) for T, n in POINTS for s in SPECIMENS]
+def crack_depth_runs(chunk=None):
+    """(input torque [N·m], speed [rpm], specimen) of each run of a crack depth, as per_crack_depth orders them;
+    a profile point's runs add the point (gearlib.dynamics.profile_points.ProfilePoint.to_dict), their speed
+    its n(0). Only the runs of ``chunk`` (a range of :data:`JOB_CHUNKS`), if given."""
+    runs = ([(T, n, s) for T, n in POINTS for s in SPECIMENS]
             + [(T, point.speed_rpm, s, point.to_dict()) for T, point in PROFILE_POINTS for s in SPECIMENS])
+    return runs if chunk is None else runs[chunk.start:chunk.stop]
 
 
-def baseline_records(variant):
-    """The baseline records a simulate job of ``variant`` reads, in the order of its runs (none
-    when the variant's baseline.enabled is false)."""
+def baseline_records(variant, chunk=None):
+    """The baseline records a simulate job of ``variant`` (of the runs of ``chunk``, if given) reads, in the order
+    of its runs (none when the variant's baseline.enabled is false)."""
     if not VARIANT_CONFIGS[variant]["baseline"]["enabled"]:
         return []
     return [p.replace("{variant}", variant) for p in per_crack_depth(
-        "data/features/{variant}/baseline/{point}/specimen_{specimen}.parquet")]
+        "data/features/{variant}/baseline/{point}/specimen_{specimen}.parquet", chunk)]
+
+
+def run_files(root, chunk):
+    """The signals, features, windows and records files of the runs of ``chunk`` under ``root`` (the
+    ``{variant}/crack_depth_mm~{crack_depth_mm}`` or ``{variant}/fault~{case}`` of data/signals and data/features)."""
+    features = f"data/features/{root}/{{point}}/specimen_{{specimen}}"
+    return {"signals": per_crack_depth(f"data/signals/{root}/{{point}}/specimen_{{specimen}}.parquet", chunk),
+            "features": per_crack_depth(f"{features}.parquet", chunk),
+            "windows": per_crack_depth(f"{features}_windows.parquet", chunk),
+            "records": per_crack_depth(f"{features}_records.parquet", chunk)}
+
+
+def chunk_baselines(chunk):
+    """The input function of a simulate job's baseline records (:func:`baseline_records` of its runs)."""
+    return lambda wildcards: baseline_records(wildcards.variant, chunk)
+
+
+def variant_setting(*keys, of=None):
+    """A params function: ``of`` (simulation_config, features_config) of the job's variant, or its section ``keys``."""
+
+    def value(wildcards):
+        merged = VARIANT_CONFIGS[wildcards.variant]
+        if of is not None:
+            return of(merged)
+        for key in keys:
+            merged = merged[key]
+        return merged
+
+    return value
 
 
 def every_run(pattern):

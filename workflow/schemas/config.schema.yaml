@@ -387,6 +387,15 @@ properties:
       window_dtype: {type: string, enum: [float32, float64],
                      description: "storage type of the raw windows"}
 
+  jobs:
+    type: object
+    additionalProperties: false
+    description: "how the simulate stage is cut into jobs (gearlib.data.jobs.job_chunks)"
+    properties:
+      runs_per_job: {type: integer, minimum: 1, maximum: 100000,
+                     description: "the most runs of one job: a variant and crack depth's (or fault case's) runs are
+                       split into the fewest jobs of at most this many, of even size"}
+
   faults:
     type: [object, "null"]
     additionalProperties: false

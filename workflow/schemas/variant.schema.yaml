@@ -95,5 +95,5 @@ properties:
     required: [enabled]
     properties:
       enabled: {type: boolean,
-                description: "record the baselines (rule baseline) and add the baseline-relative features
+                description: "record the baselines (rules baseline_<j>) and add the baseline-relative features
                   (gearlib.signals.features.BASELINE_FEATURE_NAMES) to every run of the variant"}

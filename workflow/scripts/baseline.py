@@ -1,4 +1,4 @@
-"""The baseline records of one variant (rule baseline): a healthy run per specimen and operating point."""
+"""The baseline records of one job of a variant (rules baseline_<j>): a healthy run per specimen and operating point."""
 
 import sys
 import time

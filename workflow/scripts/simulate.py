@@ -1,4 +1,4 @@
-"""Every run of one crack depth or tooth fault (rules simulate, simulate_fault): signals, then features, windows and
+"""The runs of one job of a crack depth or tooth fault (rules simulate_<j>, simulate_fault_<j>): signals, then features, windows and
 records; a diverging run fails the job."""
 
 import sys
@@ -15,7 +15,7 @@ start = time.perf_counter()
 table = pd.read_parquet(snakemake.input.stiffness)
 out = snakemake.output
 params = snakemake.params
-baselines = list(snakemake.input.baselines) or None  # in the order of params.runs (per_crack_depth)
+baselines = list(snakemake.input.baselines) or None  # in the order of params.runs (crack_depth_runs)
 fault = FaultCase.from_metadata(params.fault) if params.fault else None
 for rid, rows in write_runs(params.simulation, params.features, table, params.crack_depth_mm, params.runs,
                             out.signals, out.features, out.windows, out.records, snakemake.threads, baselines, fault):
