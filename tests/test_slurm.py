@@ -22,7 +22,6 @@ import yaml
 
 from gearlib.core.io import sha256
 from gearlib.core.parameters import load_config
-from gearlib.physics.faults import fault_cases
 from gearlib.slurm import SINFO, ClusterError, Partition, Request, check, parse_sinfo, time_limit_minutes
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -99,8 +98,8 @@ def copy_workflow(dest: Path) -> Path:
     return dest
 
 
-def snakemake(cwd: Path, *args: str, env=None) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "snakemake", TARGET, "--configfile", "config/test.yaml", *args],
+def snakemake(cwd: Path, *args: str, env=None, configs=("config/test.yaml",)) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "snakemake", TARGET, "--configfile", *configs, *args],
                           cwd=cwd, capture_output=True, text=True, env=env, timeout=600)
 
 
@@ -119,23 +118,28 @@ def dataset_files(cwd: Path) -> dict[str, str]:
     return {str(p.relative_to(data)): sha256(p) for p in sorted(paths)}
 
 
+# The tiny grid's 12 runs per variant and crack depth cut into jobs of 6 on the cluster: two simulate jobs each. Its
+# tooth faults are left out of both runs: their jobs are the crack depths' (the same rules' code), and each
+# submission costs tens of seconds on a single-node cluster whose 2 CPUs run one simulate job at a time.
+RUNS_PER_JOB = 6
+NO_FAULTS = "faults: null\n"
+
+
 @pytest.fixture(scope="module")
 def local_run(tmp_path_factory):
+    """The tiny grid without tooth faults, each crack depth's simulate stage one job (12 runs per job)."""
     cwd = copy_workflow(tmp_path_factory.mktemp("local") / "wf")
-    proc = snakemake(cwd, "--cores", "2")
+    (cwd / "config/no-faults.yaml").write_text(NO_FAULTS)
+    proc = snakemake(cwd, "--cores", "2", configs=("config/test.yaml", "config/no-faults.yaml"))
     assert proc.returncode == 0, proc.stderr[-3000:]
     return cwd
-
-
-# The tiny grid's 12 runs per variant and crack depth (or fault case) cut into jobs of 6: two simulate jobs each.
-RUNS_PER_JOB = 6
 
 
 def test_profile_on_slurm_gives_the_local_bytes_and_survives_scancel(cluster, local_run, tmp_path):
     """Tiny grid through the profile, its simulate stage cut into jobs of RUNS_PER_JOB runs (the local run: one
     job per crack depth); one simulate job is killed by scancel part-way and resubmitted."""
     cwd = copy_workflow(tmp_path / "wf")
-    (cwd / "config/chunks.yaml").write_text(f"jobs:\n  runs_per_job: {RUNS_PER_JOB}\n")
+    (cwd / "config/chunks.yaml").write_text(f"jobs:\n  runs_per_job: {RUNS_PER_JOB}\n{NO_FAULTS}")
     log = open(tmp_path / "snakemake.log", "w")
     cmd = [sys.executable, "-m", "snakemake", TARGET, "--configfile", "config/test.yaml", "config/chunks.yaml",
            "--profile", "profiles/slurm", *LOCAL_CLUSTER]
@@ -171,7 +175,6 @@ def test_profile_on_slurm_gives_the_local_bytes_and_survives_scancel(cluster, lo
     assert "stiffness=depth" in profile["groups"] and not [g for g in profile["groups"] if "simulate" in g]
     test_config = load_config(ROOT / "config/test.yaml")
     variants, depths = test_config["variants"], test_config["grid"]["crack_depth_mm"]
-    cases = fault_cases(test_config)
     grid = test_config["grid"]
     points = (len(grid["input_torque_Nm"]) * len(grid["speed_rpm"])
               + len(grid["profile_torques_Nm"]) * sum(p is not None for p in grid["profiles"].values()))
@@ -188,10 +191,9 @@ def test_profile_on_slurm_gives_the_local_bytes_and_survives_scancel(cluster, lo
     kinds = [re.match(r"rule_(simulate|simulate_fault|baseline)_(\d+)_wildcards_", c) for c in finished]
     assert all(kinds) and {int(k[2]) for k in kinds} == set(range(chunks))
     per_rule = {kind: sum(k[1] == kind for k in kinds) for kind in ("simulate", "simulate_fault", "baseline")}
-    assert per_rule == {"simulate": len(variants) * len(depths) * chunks,
-                        "simulate_fault": len(variants) * len(cases) * chunks, "baseline": len(variants) * chunks}
-    assert sorted(r["comment"] for r in jobs if "stiffness" in r["comment"] and "fault" not in r["comment"]) \
-        == ["rule_depth_stiffness"] * len(depths)
+    assert per_rule == {"simulate": len(variants) * len(depths) * chunks, "simulate_fault": 0,
+                        "baseline": len(variants) * chunks}
+    assert sorted(r["comment"] for r in jobs if "stiffness" in r["comment"]) == ["rule_depth_stiffness"] * len(depths)
     # The killed submission came back once.
     assert len(simulate) == sum(per_rule.values()) + 1
     assert "Trying to restart job" in text
