@@ -220,10 +220,10 @@ dataset:
 # How the simulate stage is cut into jobs (gearlib.data.jobs.job_chunks): the runs of one variant and crack depth
 # (or tooth fault case; the baseline records likewise) share its stiffness table; they are split into the fewest
 # jobs of at most runs_per_job runs, of even size, so the number of jobs grows with the grid and a cluster of any
-# size is used. Basis (README: Jobs): a job's start-up (interpreter, Snakemake's preamble, imports, numba's
-# cache) costs about 4.2 CPU s and a run 0.82 CPU s on the default grid, so start-up stays under a quarter of a
-# job from 16 runs on; with 64, every job of a split set holds at least 32 runs (start-up at most 14 %). The
-# data do not depend on it (tests/test_jobs.py, tests/test_slurm.py).
+# size is used. Basis (README: Jobs of a bounded number of runs): a job's start-up (interpreter, Snakemake's
+# preamble, imports, numba's cache) costs about 2.8 CPU s and a run 0.89 CPU s on the default grid, measured, so
+# start-up stays under a quarter of a job from 10 runs on; with 64, every job of a cut set holds at least 32 runs
+# (start-up at most 9 %). The data do not depend on it (tests/test_jobs.py, tests/test_slurm.py).
 jobs:
   runs_per_job: 64
 
