@@ -1,8 +1,8 @@
 """Tests of gearlib.data.card: the dataset card answers the usual questions (on the dataset of tests/test_publish.py)."""
 
-import pandas as pd
 import pytest
 
+from gearlib.core.io import read_table, sha256, table_files, table_rows
 from gearlib.core.parameters import ParameterError
 from gearlib.data.card import dataset_card, errors_description
 from test_assembly import tables  # noqa: F401 (fixtures)
@@ -25,6 +25,16 @@ def test_card_answers_the_usual_questions(built):
 
 
 
+def test_card_lists_every_file_with_rows_size_and_sha256(built):
+    paths, _ = built
+    card = paths["card"].read_text()
+    for name in ("features", "windows", "runs", "records"):
+        for f in table_files(paths[name]):
+            relative = f.relative_to(paths["card"].parent).as_posix()
+            assert f"| `{relative}` | {table_rows(f)} | {f.stat().st_size} | `{sha256(f)}` |" in card
+    assert "`features/variant=realistic/part-00000.parquet`" in card
+
+
 def test_card_names_every_errors_model_it_describes():
     assert "ISO 1328-1:2013 flank tolerance class 5" in errors_description(
         {"model": "iso1328", "grade": 5, "tolerance_sigmas": 3.0})
@@ -34,10 +44,10 @@ def test_card_names_every_errors_model_it_describes():
 
 def test_card_refuses_a_crack_model_it_cannot_describe(tables):
     paths, config = tables
-    features, runs = pd.read_parquet(paths["features"]), pd.read_parquet(paths["runs"])
-    windows = pd.read_parquet(paths["windows"], columns=["speed_rpm", "profile", "samples"])
-    records = pd.read_parquet(paths["records"], columns=["channel", "revolutions_averaged"])
+    features, runs = read_table(paths["features"]), read_table(paths["runs"])
+    windows = read_table(paths["windows"], columns=["speed_rpm", "profile", "samples"])
+    records = read_table(paths["records"], columns=["channel", "revolutions_averaged"])
     config = {**config, "stiffness": {**config["stiffness"], "method": "measured"}}
     with pytest.raises(ParameterError, match="stiffness.method = 'measured' must be one of"):
         dataset_card(features, windows, runs, records, config, {}, {"features": 1, "windows": 1, "runs": 1,
-                                                                   "records": 1}, "")
+                                                                   "records": 1}, [], "")

@@ -8,7 +8,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from gearlib.core.io import sha256, write_parquet
+from gearlib.core.io import table_sha256, write_parquet
 from gearlib.data.assembly import build_dataset
 from gearlib.ml import detection
 from gearlib.publish.card import write_card
@@ -26,7 +26,7 @@ def _benchmark_of(features_path, folder):
         "detector": "fm4", "family": "threshold", "channel_set": "dte", "baseline": "global",
         "protocol": "healthy_only", "noise_level": "SNR 30 dB", "crack_depth_mm": depths, "fold": np.arange(40) % 2,
         "score": alarm + np.linspace(0, 0.1, 40), "alarm_fa_0.01": alarm, "alarm_fa_0.05": alarm})
-    provenance = {"dataset_sha256": sha256(features_path)}
+    provenance = {"dataset_sha256": table_sha256(features_path)}
     metrics = write_parquet(detection.detection_metrics(detections, [0.01, 0.05]),
                             folder / "detection_metrics.parquet", provenance)
     pods = write_parquet(detection.pod_table(detections, [0.01, 0.05]), folder / "pod.parquet", provenance)
@@ -71,6 +71,6 @@ def test_build_dataset_is_byte_deterministic(tmp_path, config):
         d = tmp_path / name
         d.mkdir()
         paths = _build(d, config, runs)
-        digests.append({k: sha256(p) for k, p in paths.items()})
+        digests.append({k: table_sha256(p) for k, p in paths.items()})
     assert digests[0] == digests[1]
 

@@ -24,11 +24,11 @@ import pyarrow.parquet as pq
 import pytest
 import yaml
 
-from gearlib.core.io import sha256
+from gearlib.core.io import read_table, read_units, sha256, table_files
+from gearlib.data.schema import TABLE_PATHS
 from gearlib.dynamics.profile_points import profile_points
 from gearlib.physics.faults import fault_cases
 from gearlib.signals.features import FEATURE_NAMES
-from gearlib.core.io import read_units
 
 ROOT = Path(__file__).resolve().parents[1]
 TARGET = "data/dataset/datapackage.json"
@@ -90,7 +90,7 @@ def test_dataset_is_complete_and_finite(run, test_config):
     assert len(profile_points(test_config)) > 0
     n_runs = (len(test_config["variants"]) * (len(grid["crack_depth_mm"]) + len(cases)) * points
               * test_config["specimens"]["count"])
-    features = pd.read_parquet(run / "data/dataset/features.parquet")
+    features = dataset_table(run, "features")
     from gearlib.core.variants import variant_config
     from gearlib.sensors.path import sensor_config
 
@@ -119,7 +119,7 @@ def test_dataset_is_complete_and_finite(run, test_config):
     assert sorted(per_specimen.index.get_level_values("variant").unique()) == sorted(test_config["variants"])
     assert per_specimen.eq(n_runs // len(per_specimen)).all() and len(per_specimen) == (
         len(test_config["variants"]) * test_config["specimens"]["count"])
-    runs = pd.read_parquet(run / "data/dataset/runs.parquet")
+    runs = dataset_table(run, "runs")
     scatter = [c for c in runs.columns if c.startswith("factor_")]
     assert (runs.groupby("specimen")[scatter].nunique() == 1).all().all()  # drawn once per specimen
     assert runs.groupby("specimen")["applied_input_torque_Nm"].nunique().gt(1).all()  # per run
@@ -131,11 +131,11 @@ def test_dataset_is_complete_and_finite(run, test_config):
         assert set(rows["errors_model"]) == {variant_config(test_config, variant)["errors"]["model"]}
         assert (rows.groupby("specimen")[["pinion_runout_m", "gear_cumulative_pitch_m", "pinion_profile_form_max_m"]]
                 .nunique() == 1).all().all()
-    windows = pd.read_parquet(run / "data/dataset/windows.parquet")
+    windows = dataset_table(run, "windows")
     assert len(windows) == len(features)
     for samples in windows["samples"].iloc[:: max(1, len(windows) // 50)]:
         assert np.isfinite(samples).all()
-    units = read_units(run / "data/dataset/features.parquet")
+    units = read_units(run / "data/dataset/features")
     assert units["speed_rpm"] == "rpm" and all(units[n] for n in FEATURE_NAMES)
 
 
@@ -160,9 +160,9 @@ def test_records_hold_every_average_of_every_run_and_the_benchmark_reads_them(ru
     from gearlib.signals.records import average_ladder
 
     feat = test_config["features"]
-    records = pd.read_parquet(run / "data/dataset/records.parquet")
-    features = pd.read_parquet(run / "data/dataset/features.parquet")
-    runs = pd.read_parquet(run / "data/dataset/runs.parquet")
+    records = dataset_table(run, "records")
+    features = dataset_table(run, "features")
+    runs = dataset_table(run, "runs")
     # each run's record channels it has, every noise level, every N
     present = features.groupby("run_id")["channel"].agg(lambda c: len(set(c) & set(feat["record_channels"])))
     ladder = average_ladder(feat["record_revolutions"])
@@ -186,7 +186,7 @@ def test_records_hold_every_average_of_every_run_and_the_benchmark_reads_them(ru
 def test_windows_are_whole_revolutions(run):
     from gearlib.signals.order_tracking import TACHO_MARGIN
 
-    windows = pd.read_parquet(run / "data/dataset/windows.parquet")
+    windows = dataset_table(run, "windows")
     windows = windows[windows["profile"] == "constant"]  # a profile's windows: test_profile_rows_...
     n_rev = windows["fs_hz"] * 60.0 / windows["speed_rpm"]
     tacho = windows["tacho_pulses_s"].notna() if "tacho_pulses_s" in windows else pd.Series(False, windows.index)
@@ -203,12 +203,16 @@ def test_windows_are_whole_revolutions(run):
 
 
 def test_readable_by_pandas_pyarrow_polars_duckdb(run):
+    """Each table read by pandas, polars and DuckDB as the README says, a partitioned one as the glob of
+    its parts: every row, in gearlib's order."""
     for name in ("features", "windows", "records", "runs"):
-        path = str(run / "data/dataset" / f"{name}.parquet")
-        rows = pq.read_table(path).num_rows
-        assert len(pd.read_parquet(path)) == rows
-        assert pl.read_parquet(path).height == rows
-        assert duckdb.sql(f"SELECT count(*) FROM '{path}'").fetchall()[0][0] == rows
+        path = run / "data/dataset" / TABLE_PATHS[name]
+        glob = str(path) if path.is_file() else f"{path}/*/*.parquet"
+        ids = read_table(path, columns=["run_id"])["run_id"].tolist()
+        assert sum(pq.read_metadata(f).num_rows for f in table_files(path)) == len(ids)
+        assert pd.read_parquet(path, columns=["run_id"], partitioning=None)["run_id"].tolist() == ids
+        assert pl.read_parquet(glob, columns=["run_id"])["run_id"].to_list() == ids
+        assert [r[0] for r in duckdb.sql(f"SELECT run_id FROM '{glob}'").fetchall()] == ids
 
 
 def test_datapackage_valid_and_hashes_match(run):
@@ -242,14 +246,14 @@ def test_baseline_records_stay_out_of_the_tables_and_each_run_uses_its_own(run, 
     """Every row's baseline-relative features name the baseline record of its own variant,
     specimen and operating point; no baseline record is a run of the tables; each record is on
     disk; under leave_one_specimen_out every test fold is one specimen."""
-    features = pd.read_parquet(run / "data/dataset/features.parquet")
+    features = dataset_table(run, "features")
     # the speed part of an id: n<speed> at a constant speed, the profile point's name at a profile point
     speed = ("n" + features["speed_rpm"].astype(str)).where(features["profile"] == "constant", features["profile"])
     expected = (features["variant"] + "-baseline-T" + features["input_torque_Nm"].astype(str) + "-" + speed
                 + "-s" + features["specimen"].astype(str))
     assert (features["baseline_id"] == expected).all() and (features["profile"] != "constant").any()
     assert not set(features["baseline_id"]) & set(features["run_id"])
-    runs = pd.read_parquet(run / "data/dataset/runs.parquet")
+    runs = dataset_table(run, "runs")
     assert not runs["run_id"].str.contains("baseline").any()
     for v, T, n, p, s in features[["variant", "input_torque_Nm", "speed_rpm", "profile", "specimen"]].drop_duplicates(
             ).itertuples(index=False):
@@ -267,16 +271,16 @@ def test_profile_rows_and_the_constant_rows_as_without_profile_points(run, test_
     """The tiny run's profile point (config/test.yaml) runs at every crack depth, fault and specimen of each
     variant, its windows' lengths follow the ramp; the dataset assembled with grid.profile_torques_Nm: [] (no
     profile point) from the same run files equals the constant rows, value for value."""
-    features = pd.read_parquet(run / "data/dataset/features.parquet")
-    runs = pd.read_parquet(run / "data/dataset/runs.parquet")
+    features = dataset_table(run, "features")
+    runs = dataset_table(run, "runs")
     ramp = runs[runs["profile"] == "ramp"]
     cases = 1 + len(fault_cases(test_config)) + len(test_config["grid"]["crack_depth_mm"]) - 1
     torques = test_config["grid"]["profile_torques_Nm"]
     assert len(ramp) == len(test_config["variants"]) * cases * len(torques) * test_config["specimens"]["count"]
     assert set(ramp["record_method"]) == {"full"} and (ramp["speed_rpm"] == 1000.0).all()
     assert set(ramp["input_torque_Nm"]) == set(torques) and ramp["run_id"].str.contains("-ramp-s").all()
-    windows = pd.read_parquet(run / "data/dataset/windows.parquet", columns=["profile", "run_id", "noise_level",
-                                                                             "channel", "samples", "window_speed_rpm"])
+    windows = dataset_table(run, "windows", columns=["profile", "run_id", "noise_level", "channel", "samples",
+                                                     "window_speed_rpm"])
     for _, one in windows[windows["profile"] == "ramp"].groupby(["run_id", "noise_level", "channel"]):
         assert one["window_speed_rpm"].is_monotonic_increasing and one["samples"].map(len).is_monotonic_decreasing
     constant = features["profile"] == "constant"
@@ -288,14 +292,18 @@ def test_profile_rows_and_the_constant_rows_as_without_profile_points(run, test_
     snakemake(copy, *dataset_tables_of(), "--configfile", "config/test.yaml", "config/without.yaml",
               "--rerun-triggers", "mtime")
     for name in ("features", "windows", "records", "runs"):
-        with_ = pd.read_parquet(run / f"data/dataset/{name}.parquet")
-        without = pd.read_parquet(copy / f"data/dataset/{name}.parquet")
+        with_, without = dataset_table(run, name), dataset_table(copy, name)
         kept = with_[with_["profile"] == "constant"].reset_index(drop=True)
         pd.testing.assert_frame_equal(without, kept[without.columns])
 
 
 def dataset_tables_of():
-    return [f"data/dataset/{name}.parquet" for name in ("features", "windows", "records", "runs")]
+    return [f"data/dataset/{TABLE_PATHS[name]}" for name in ("features", "windows", "records", "runs")]
+
+
+def dataset_table(run, name, columns=None):
+    """A published table of the workflow run in folder ``run`` (gearlib.core.io.read_table)."""
+    return read_table(run / "data/dataset" / TABLE_PATHS[name], columns=columns)
 
 
 def test_second_run_has_nothing_to_do(run):

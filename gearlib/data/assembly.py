@@ -28,8 +28,8 @@ from gearlib.core.io import package_versions, read_metadata, write_parquet
 from gearlib.core.partitioned import FILE_BYTES, GROUP_BYTES, partitioned_table
 from gearlib.core.noise_levels import noise_sort_key
 from gearlib.data.runs import check_classes, fault_of, labels, profile_of, run_key, with_labels
-from gearlib.data.schema import (WINDOW_UNITS, error_columns, factor_column, feature_units, record_units, run_units,
-                                 window_write_options)
+from gearlib.data.schema import (PARTITION, TABLE_PATHS, WINDOW_UNITS, error_columns, factor_column, feature_units,
+                                 record_units, run_units, window_write_options)
 from gearlib.dynamics.profile_points import CONSTANT, profile_points
 from gearlib.physics.faults import fault_cases
 from gearlib.signals.features import FEATURE_NAMES
@@ -174,12 +174,12 @@ def build_dataset(feature_paths: Sequence[str | Path], window_paths: Sequence[st
         for name, head in heads.items():
             labelled = with_labels(head, crack_depths, cases)
             writers[name] = stack.enter_context(partitioned_table(
-                out / name, "variant", pa.Schema.from_pandas(labelled, preserve_index=False), provenance, units[name],
+                out / TABLE_PATHS[name], PARTITION, pa.Schema.from_pandas(labelled, preserve_index=False), provenance, units[name],
                 window_write_options(labelled) if name != "features" else None, group_bytes, file_bytes))
         for position, (_, run) in zip(order, runs.iterrows()):
             label = classes[(run["fault"], run["severity"])][0]
             for name, paths in inputs.items():
                 writers[name].write(_run_rows(name, paths[position], heads[name], run, label, profiles,
                                               (crack_depths, cases)))
-        written = write_parquet(runs, out / "runs.parquet", provenance, run_units(runs))
-    return {"features": out / "features", "windows": out / "windows", "runs": written, "records": out / "records"}
+        write_parquet(runs, out / TABLE_PATHS["runs"], provenance, run_units(runs))
+    return {name: out / path for name, path in TABLE_PATHS.items()}

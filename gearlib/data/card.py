@@ -9,7 +9,7 @@ file is :func:`gearlib.data.descriptors.card_front_matter`; what the benchmark f
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, Sequence
 
 import pandas as pd
 import yaml
@@ -54,13 +54,14 @@ def errors_description(errors: dict[str, Any]) -> str:
 
 def dataset_card(features: pd.DataFrame, windows: pd.DataFrame, runs: pd.DataFrame, records: pd.DataFrame,
                  config: dict[str, Any], channel_units: dict[str, str], sizes: dict[str, int],
-                 findings: str) -> str:
+                 files: Sequence[tuple[str, int, int, str]], findings: str) -> str:
     """The dataset card (``README.md``): content, what the benchmark found, columns and units,
     parameters, how it was made.
 
     ``windows`` needs ``speed_rpm``, ``profile`` and ``samples``, ``records`` ``channel`` and
     ``revolutions_averaged``; ``sizes`` gives the bytes of the ``features``, ``windows``,
-    ``records`` and ``runs`` files; ``findings`` is :func:`gearlib.publish.card.benchmark_findings`.
+    ``records`` and ``runs`` tables (all their files); ``files`` holds every file of the tables: its path
+    in the dataset folder, rows, bytes and sha256; ``findings`` is :func:`gearlib.publish.card.benchmark_findings`.
     """
     ds, grid, feat, spec = config["dataset"], config["grid"], config["features"], config["specimens"]
     variants = config["variant_sections"]
@@ -92,6 +93,7 @@ def dataset_card(features: pd.DataFrame, windows: pd.DataFrame, runs: pd.DataFra
         channels=channels, findings=findings,
         rows={"features": len(features), "windows": len(windows), "runs": len(runs), "records": len(records)},
         sizes={name: _size(sizes[name]) for name in ("features", "windows", "runs", "records")},
+        file_rows=[(f"`{path}`", rows, nbytes, f"`{digest}`") for path, rows, nbytes, digest in files],
         record_channels=", ".join(f"`{c}`" for c in dict.fromkeys(records["channel"])),
         ladder=", ".join(str(int(n)) for n in sorted(pd.unique(records["revolutions_averaged"]))),
         record_methods=", ".join(f"{m}: {k}" for m, k in runs["record_method"].value_counts().sort_index().items()),

@@ -3,7 +3,9 @@
 The three describe the stored tables, each column's type, unit and meaning, all rendered from one
 description of the columns (:func:`gearlib.data.schema.table_fields`); the data package and the
 Croissant metadata also give the sha256 of every file, the front matter follows the Hugging Face
-convention (one config per table).
+convention (one config per table). A partitioned table (:data:`gearlib.data.schema.TABLE_PATHS`) is
+one resource per part file in the data package, a file set (a glob of its parts) in Croissant, with
+a file object per part for its sha256 and size, and a glob of its parts in the front matter.
 """
 
 from __future__ import annotations
@@ -12,11 +14,10 @@ from pathlib import Path
 from typing import Any, Sequence
 
 import pyarrow as pa
-import pyarrow.parquet as pq
 import yaml
 
 from gearlib import __version__
-from gearlib.core.io import sha256
+from gearlib.core.io import PART_GLOB, read_schema, sha256, table_files, table_rows
 from gearlib.data.schema import LABEL, PRIMARY_KEYS, TABLES, Field, table_fields
 
 KEYWORDS = ["gear", "crack", "vibration", "fault diagnosis", "simulation", "condition monitoring"]
@@ -60,24 +61,38 @@ def table_schema(fields: Sequence[Field], primary_key: list[str] | None = None) 
 
 
 def _stored_fields(paths: dict[str, Path], config: dict[str, Any]) -> dict[str, list[Field]]:
-    return {name: table_fields(name, pq.read_schema(paths[name]), config) for name in TABLES}
+    return {name: table_fields(name, read_schema(paths[name]), config) for name in TABLES}
+
+
+def _parts(path: Path) -> list[tuple[str, Path]]:
+    """The files of the table at ``path`` (:func:`gearlib.core.io.table_files`), each with its path
+    relative to the dataset folder (``features/variant=idealised/part-00000.parquet``)."""
+    return [(f.relative_to(path.parent).as_posix(), f) for f in table_files(path)]
+
+
+def _glob(path: Path) -> str:
+    """The files of the table at ``path`` as a glob relative to the dataset folder."""
+    return path.name if path.is_file() else f"{path.name}/{PART_GLOB}"
 
 
 def datapackage(paths: dict[str, Path], config: dict[str, Any]) -> dict[str, Any]:
     """The Frictionless Data Package descriptor, with the sha256 of every file in ``paths``.
 
-    ``paths`` holds the tables (:data:`~gearlib.data.schema.TABLES`), ``card`` and ``croissant``.
+    ``paths`` holds the tables (:data:`~gearlib.data.schema.TABLES`), ``card`` and ``croissant``. A
+    partitioned table is one resource per part file, named by its path
+    (``features/variant-idealised/part-00000``), each with the table's schema.
     """
     resources = []
     for name, fields in _stored_fields(paths, config).items():
-        path = paths[name]
-        # No "bytes": frictionless reads Parquet through pyarrow, counts no bytes and would report
-        # a mismatch; the size is in the card.
-        resources.append({
-            "name": name, "path": path.name, "title": TABLES[name], "format": "parquet",
-            "mediatype": "application/vnd.apache.parquet", "hash": f"sha256:{sha256(path)}",
-            "schema": table_schema(fields, PRIMARY_KEYS[name]),
-        })
+        schema = table_schema(fields, PRIMARY_KEYS[name])
+        for relative, path in _parts(paths[name]):
+            # No "bytes": frictionless reads Parquet through pyarrow, counts no bytes and would report
+            # a mismatch; the sizes are in the card and in croissant.json.
+            resources.append({
+                "name": relative.removesuffix(".parquet").replace("=", "-").lower(), "path": relative,
+                "title": TABLES[name], "format": "parquet", "mediatype": "application/vnd.apache.parquet",
+                "hash": f"sha256:{sha256(path)}", "schema": schema,
+            })
     for name, title, fmt, mediatype in (("card", "dataset card", "md", "text/markdown"),
                                         ("croissant", "Croissant 1.0 metadata", "json", "application/ld+json")):
         path = paths[name]
@@ -147,16 +162,25 @@ def croissant(paths: dict[str, Path], config: dict[str, Any]) -> dict[str, Any]:
     Parquet schema; a list column (the windows' ``samples``) is a repeated field. Croissant 1.0
     has no unit property, so each field's unit ends its description in brackets. The
     classification target :data:`~gearlib.data.schema.LABEL` carries the ``cr:Label`` data type.
+    Every file is a file object with its sha256 and size; a partitioned table's record set reads
+    the file set of its parts (``features-files``: ``includes`` its glob), one file's its file object.
     """
     ds = config["dataset"]
     distribution, record_sets = [], []
     for name, fields in _stored_fields(paths, config).items():
-        path, file_id = paths[name], f"{name}-file"
-        distribution.append({
-            "@type": "cr:FileObject", "@id": file_id, "name": path.name, "description": TABLES[name],
-            "contentUrl": path.name, "contentSize": f"{path.stat().st_size} B",
-            "encodingFormat": "application/x-parquet", "sha256": sha256(path),
-        })
+        path = paths[name]
+        for relative, part in _parts(path):
+            distribution.append({
+                "@type": "cr:FileObject", "@id": relative, "name": relative, "description": TABLES[name],
+                "contentUrl": relative, "contentSize": f"{part.stat().st_size} B",
+                "encodingFormat": "application/x-parquet", "sha256": sha256(part),
+            })
+        source = {"fileObject": {"@id": path.name}}
+        if path.is_dir():
+            source = {"fileSet": {"@id": f"{name}-files"}}
+            distribution.append({"@type": "cr:FileSet", "@id": f"{name}-files", "name": f"{name}-files",
+                                 "description": f"{TABLES[name]}: the parts of {path.name}/",
+                                 "encodingFormat": "application/x-parquet", "includes": _glob(path)})
         out = []
         for f in fields:
             repeated = pa.types.is_list(f.arrow_type)
@@ -164,7 +188,7 @@ def croissant(paths: dict[str, Path], config: dict[str, Any]) -> dict[str, Any]:
                 "@type": "cr:Field", "@id": f"{name}/{f.name}", "name": f.name,
                 "description": f.description + (f" [{f.unit}]" if f.unit else ""),
                 "dataType": _CROISSANT_TYPES[_kind(f.arrow_type.value_type if repeated else f.arrow_type)],
-                "source": {"fileObject": {"@id": file_id}, "extract": {"column": f.name}},
+                "source": {**source, "extract": {"column": f.name}},
             }
             if f.name == LABEL:
                 field["dataType"] = [field["dataType"], "cr:Label"]
@@ -220,7 +244,7 @@ def card_front_matter(paths: dict[str, Path], config: dict[str, Any]) -> str:
     """The dataset card's YAML front matter in the Hugging Face convention.
 
     One config per table (:data:`~gearlib.data.schema.TABLES`; ``features`` the default), each a single ``train``
-    split of its Parquet file, with its features typed from the stored schema
+    split of its Parquet file or the glob of its parts, with its features typed from the stored schema
     (``dataset_info``), the licence, task categories, tags and the size category of the
     features table.
     """
@@ -231,8 +255,8 @@ def card_front_matter(paths: dict[str, Path], config: dict[str, Any]) -> str:
         "license": ds["license"].lower(),
         "task_categories": ["tabular-classification", "tabular-regression"],
         "tags": [k.replace(" ", "-") for k in KEYWORDS],
-        "size_categories": [_size_category(pq.read_metadata(paths["features"]).num_rows)],
-        "configs": [{"config_name": name, "data_files": [{"split": "train", "path": paths[name].name}],
+        "size_categories": [_size_category(table_rows(paths["features"]))],
+        "configs": [{"config_name": name, "data_files": [{"split": "train", "path": _glob(paths[name])}],
                      **({"default": True} if name == "features" else {})} for name in TABLES],
         "dataset_info": [{"config_name": name,
                           "features": [{"name": f.name, **_hf_dtype(f.arrow_type)} for f in fields[name]]}

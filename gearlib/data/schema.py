@@ -227,7 +227,15 @@ TABLES: dict[str, str] = {
     "records": "condition indicators of the synchronous average of each run's first N revolutions, one row per "
                "run, channel, noise level and N",
 }
-"""The published tables (file ``<name>.parquet``) and what one row is."""
+"""The published tables (:data:`TABLE_PATHS`) and what one row is."""
+
+PARTITION = "variant"
+"""The column the large tables are partitioned by (hive folders ``variant=<name>/``)."""
+
+TABLE_PATHS: dict[str, str] = {"features": "features", "windows": "windows", "runs": "runs.parquet",
+                               "records": "records"}
+"""Each table's path in the dataset folder: a folder partitioned by :data:`PARTITION` (one row per window or
+average: they grow with the grid), or the one file of the runs."""
 
 PRIMARY_KEYS: dict[str, list[str]] = {
     "features": ["run_id", "window_id", "channel", "noise_level"],

@@ -23,7 +23,7 @@ from typing import Sequence, TextIO
 
 import pandas as pd
 
-from gearlib.core.io import atomic_path, read_metadata, sha256, write_parquet
+from gearlib.core.io import atomic_path, read_metadata, read_table, table_sha256, write_parquet
 from gearlib.core.noise_levels import clean_first, cleanest
 from gearlib.core.parameters import ParameterError
 from gearlib.ml.averaging import (A90_TARGETS_MM, AVERAGING_KEYS, a90_by_revolutions, averaging_config,
@@ -142,8 +142,8 @@ def write_benchmark(features_path: str | Path, out_dir: str | Path, benchmark_co
         return time.perf_counter()
 
     t = time.perf_counter()
-    dataset_sha = sha256(features_path)
-    long = pd.read_parquet(features_path)
+    dataset_sha = table_sha256(features_path)
+    long = read_table(features_path)
     variants = [str(v) for v in pd.unique(long["variant"])]
     classifier_variant = classifier_variant_of(cfg, variants)
     models, families = dataset_crack_models(features_path)
@@ -175,8 +175,8 @@ def write_benchmark(features_path: str | Path, out_dir: str | Path, benchmark_co
             if windows_path is None:
                 raise ParameterError("benchmark: a spectrum or raw-window model is configured but no windows file "
                                      "was given")
-            windows_sha = windows_sha or sha256(windows_path)
-            windows = pitch_crack_rows(constant_rows(pd.read_parquet(
+            windows_sha = windows_sha or table_sha256(windows_path)
+            windows = pitch_crack_rows(constant_rows(read_table(
                 windows_path, filters=[("variant", "==", variant),
                                        ("noise_level", "in", clean_first({*spectrum_levels, *raw_levels}))])))
             if spectrum_levels:
@@ -224,7 +224,7 @@ def write_benchmark(features_path: str | Path, out_dir: str | Path, benchmark_co
     if records_path is not None:
         avg_cfg = averaging_config(cfg.detection, cfg.averaging, feature_names)
         z1 = read_metadata(records_path)["config"]["gear_pair"]["teeth_pinion"]
-        averaged = pd.concat([evaluate_averaging(pitch_crack_rows(constant_rows(pd.read_parquet(
+        averaged = pd.concat([evaluate_averaging(pitch_crack_rows(constant_rows(read_table(
                                                      records_path, filters=[("variant", "==", v)]))),
                                                  avg_cfg, cfg, feature_names, v, z1, n_jobs=n_jobs, log=log)
                               for v in variants], ignore_index=True)
@@ -270,7 +270,7 @@ def write_benchmark(features_path: str | Path, out_dir: str | Path, benchmark_co
                                         "total_predict_time_s": "s"}),
     }
     if averaged is not None:
-        provenance_avg = {**provenance, "records_sha256": sha256(records_path)}
+        provenance_avg = {**provenance, "records_sha256": table_sha256(records_path)}
         n_units = {"revolutions_averaged": "revolutions"}
         paths.update({
             "averaging_detections": write_parquet(averaged, out_dir / "averaging_detections.parquet", provenance_avg,

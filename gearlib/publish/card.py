@@ -14,11 +14,11 @@ from typing import Any, Mapping
 
 import pandas as pd
 
-from gearlib.core.io import atomic_path, read_metadata, sha256
+from gearlib.core.io import atomic_path, read_metadata, read_table, sha256, table_files, table_rows, table_sha256
 from gearlib.core.templates import render
 from gearlib.data.card import dataset_card
 from gearlib.data.descriptors import card_front_matter, croissant, datapackage
-from gearlib.data.schema import TABLES
+from gearlib.data.schema import TABLE_PATHS
 from gearlib.ml.config import BenchmarkConfig, DetectionConfig, FaultConfig, SpeedShiftConfig
 from gearlib.ml.fault_findings import fault_markdown
 from gearlib.ml.findings import findings_markdown
@@ -42,15 +42,15 @@ def benchmark_findings(features_path: str | Path, detection_metrics_path: str | 
     Raises
     ------
     ValueError
-        If the benchmark's tables were computed on another ``features.parquet`` (their recorded
-        sha256 differs).
+        If the benchmark's tables were computed on another ``features`` table (their recorded
+        :func:`gearlib.core.io.table_sha256` differs).
     """
-    digest = sha256(features_path)
+    digest = table_sha256(features_path)
     fault_paths, speed_shift_paths = dict(fault_paths or {}), dict(speed_shift_paths or {})
     for path in (detection_metrics_path, pod_path, *fault_paths.values(), *speed_shift_paths.values()):
         recorded = read_metadata(path).get("dataset_sha256")
         if recorded != digest:
-            raise ValueError(f"{path} is the benchmark of features.parquet sha256 {recorded}, not of "
+            raise ValueError(f"{path} is the benchmark of the features table sha256 {recorded}, not of "
                              f"{features_path} ({digest}): rerun the benchmark")
     section = findings_markdown(pd.read_parquet(detection_metrics_path), pd.read_parquet(pod_path),
                                 DetectionConfig.from_dict(benchmark["detection"], FEATURE_NAMES), level=3)
@@ -98,15 +98,18 @@ def write_card(out_dir: str | Path, config: dict[str, Any], detection_metrics_pa
         Name -> path of each file: the tables, ``card``, ``croissant``, ``datapackage``.
     """
     out = Path(out_dir)
-    paths = {name: out / f"{name}.parquet" for name in TABLES}
+    paths = {name: out / path for name, path in TABLE_PATHS.items()}
     findings = benchmark_findings(paths["features"], detection_metrics_path, pod_path, benchmark, fault_paths,
                                   speed_shift_paths)
-    features, runs = pd.read_parquet(paths["features"]), pd.read_parquet(paths["runs"])
-    windows = pd.read_parquet(paths["windows"], columns=["speed_rpm", "profile", "samples"])
-    records = pd.read_parquet(paths["records"], columns=["channel", "revolutions_averaged"])
+    features, runs = read_table(paths["features"]), read_table(paths["runs"])
+    windows = read_table(paths["windows"], columns=["speed_rpm", "profile", "samples"])
+    records = read_table(paths["records"], columns=["channel", "revolutions_averaged"])
+    files = {name: table_files(path) for name, path in paths.items()}
     card = card_front_matter(paths, config) + dataset_card(
         features, windows, runs, records, {**config, "benchmark": benchmark}, read_metadata(paths["features"])["channel_units"],
-        {name: path.stat().st_size for name, path in paths.items()}, findings)
+        {name: sum(f.stat().st_size for f in parts) for name, parts in files.items()},
+        [(f.relative_to(out).as_posix(), table_rows(f), f.stat().st_size, sha256(f)) for parts in files.values()
+         for f in parts], findings)
     with atomic_path(out / "README.md") as tmp:
         tmp.write_text(card, encoding="utf-8")
     paths["card"] = out / "README.md"

@@ -1,6 +1,6 @@
 """The dataset page (``reports/dataset.html``): what the published dataset holds, its tables and
 prose. :func:`dataset_report` builds the page from the feature table; :func:`write_dataset_report`
-from ``data/dataset/features.parquet``."""
+from the features table ``data/dataset/features/``."""
 
 from __future__ import annotations
 
@@ -11,7 +11,7 @@ import pandas as pd
 
 from gearlib.core.noise_levels import clean_first
 from gearlib.core.channels import channel_unit
-from gearlib.core.io import read_metadata, read_units
+from gearlib.core.io import read_metadata, read_table, read_units
 from gearlib.data.runs import encoder_pulses_s, read_record
 from gearlib.dynamics.profile_points import CONSTANT
 from gearlib.physics.faults import HEALTHY, PITCH_CRACK
@@ -43,7 +43,7 @@ def dataset_report(
     Parameters
     ----------
     features : DataFrame
-        ``data/dataset/features.parquet``.
+        ``data/dataset/features/``.
     units : mapping of str to str
         Unit of each feature column ("[x]": the channel's unit).
     feature_names : sequence of str
@@ -137,9 +137,10 @@ def profile_section(rep: HtmlReport, signals: pd.DataFrame, meta: Mapping, chann
 def write_dataset_report(html_path: str | Path, features_path: str | Path, channel: str,
                          feature_names: Sequence[str], figure_dir: str | Path | None = None,
                          profile_signals_path: str | Path | None = None) -> Path:
-    """Build ``reports/dataset.html`` from ``data/dataset/features.parquet`` (and a profile run's signals file)."""
+    """Build ``reports/dataset.html`` from the features table ``data/dataset/features/`` (and a profile run's
+    signals file)."""
     profile = (None if profile_signals_path is None
                else (read_record(profile_signals_path), read_metadata(profile_signals_path)))
-    rep = dataset_report(pd.read_parquet(features_path), read_units(features_path), feature_names,
+    rep = dataset_report(read_table(features_path), read_units(features_path), feature_names,
                          channel, profile)
     return rep.write(html_path, figure_dir)

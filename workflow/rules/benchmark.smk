@@ -9,9 +9,9 @@
 
 rule benchmark:
     input:
-        features="data/dataset/features.parquet",
-        windows="data/dataset/windows.parquet",
-        records="data/dataset/records.parquet",
+        features=dataset_table("features"),
+        windows=dataset_table("windows"),
+        records=dataset_table("records"),
     output:
         scores="data/benchmark/scores.parquet",
         confusion="data/benchmark/confusion.parquet",

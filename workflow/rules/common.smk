@@ -13,6 +13,7 @@ from gearlib.sensors.path import sensor_config
 from gearlib.physics.faults import fault_cases
 from gearlib.dynamics.profile_points import profile_points
 from gearlib.physics.stiffness_table import crack_model_config, crack_model_name
+from gearlib.data.schema import TABLE_PATHS
 
 
 def grid_table(config):
@@ -184,9 +185,19 @@ def dataset_config(config):
     return {**physics_config(config), **{k: config[k] for k in keys}, "variant_sections": variant_sections(config)}
 
 
+def dataset_table(name):
+    """The path of a published table: a folder partitioned by variant, or runs.parquet (gearlib.data.schema)."""
+    return f"data/dataset/{TABLE_PATHS[name]}"
+
+
 def dataset_tables():
-    """The tables of the published dataset (rule dataset)."""
-    return expand("data/dataset/{name}.parquet", name=["features", "windows", "records", "runs"])
+    """The tables of the published dataset (rule dataset), the partitioned ones as folders."""
+    return [dataset_table(name) for name in ("features", "windows", "records", "runs")]
+
+
+def dataset_table_outputs():
+    """dataset_tables() as the outputs of the dataset rule, the folders marked directory()."""
+    return [p if p.endswith(".parquet") else directory(p) for p in dataset_tables()]
 
 
 def dataset_card_files():

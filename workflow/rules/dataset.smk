@@ -11,7 +11,7 @@ rule dataset:
         windows=every_run("data/features/{variant}/{point}/specimen_{specimen}_windows.parquet"),
         records=every_run("data/features/{variant}/{point}/specimen_{specimen}_records.parquet"),
     output:
-        dataset_tables(),
+        dataset_table_outputs(),
     params:
         config=dataset_config(config),
     log:

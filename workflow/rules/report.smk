@@ -32,7 +32,7 @@ rule report_paper:
 
 rule report_dataset:
     input:
-        features="data/dataset/features.parquet",
+        features=dataset_table("features"),
         profile=profile_record(),
     output:
         html="reports/dataset.html",

@@ -6,9 +6,11 @@ sys.stderr = open(snakemake.log[0], "w", buffering=1)
 
 from pathlib import Path
 
+from gearlib.core.io import table_files
 from gearlib.data.assembly import build_dataset
 
 paths = build_dataset(snakemake.input.features, snakemake.input.windows, snakemake.input.records,
                       Path(snakemake.output[0]).parent, snakemake.params.config)
 for name, path in paths.items():
-    print(f"{name}: {path} ({path.stat().st_size} bytes)", file=sys.stderr)
+    files = table_files(path)
+    print(f"{name}: {path} ({len(files)} files, {sum(f.stat().st_size for f in files)} bytes)", file=sys.stderr)
