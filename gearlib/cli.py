@@ -122,7 +122,11 @@ def _add_bench(sub: argparse._SubParsersAction) -> None:
                       help="runs per second of the batch engine against the same runs one by one")
     what.add_argument("--mesh-angle", action="store_true",
                       help="the angle-indexed RK4 kernel against the constant-speed one, interleaved in one process")
-    p.add_argument("--config", default=None, metavar="FILE", help="YAML overriding the defaults (--pipeline, --batch)")
+    what.add_argument("--assembly", action="store_true",
+                      help="peak RSS of the dataset assembly of N and 8N synthetic runs, each in a fresh interpreter")
+    p.add_argument("--runs", type=int, default=20, metavar="N", help="runs of the smaller assembly (--assembly)")
+    p.add_argument("--config", default=None, metavar="FILE",
+                   help="YAML overriding the defaults (--pipeline, --batch, --assembly)")
     p.set_defaults(func=_run_bench)
 
 
@@ -135,6 +139,8 @@ def _run_bench(args: argparse.Namespace) -> int:
         result, text = bench.run_batch_benchmark(args.config), bench.format_batch_benchmark
     elif args.mesh_angle:
         result, text = bench.run_kernel_benchmark(), bench.format_kernel_benchmark
+    elif args.assembly:
+        result, text = bench.run_assembly_benchmark(args.config, args.runs), bench.format_assembly_benchmark
     else:
         result, text = bench.run_benchmark(), bench.format_benchmark
     print(json.dumps(result, indent=2) if args.json else text(result))

@@ -1,6 +1,8 @@
 """Benchmarks (CLI ``gearlib bench``): the RK4 engine against scipy (:mod:`~gearlib.bench.engine`), the
-angle-indexed kernel against the constant-speed one (:mod:`~gearlib.bench.kernels`), and the
-workflow's jobs (:mod:`~gearlib.bench.jobs`)."""
+angle-indexed kernel against the constant-speed one (:mod:`~gearlib.bench.kernels`), the
+workflow's jobs (:mod:`~gearlib.bench.jobs`) and the dataset assembly's memory (:mod:`~gearlib.bench.assembly`)."""
+
+from gearlib.bench.assembly import format_assembly_benchmark, run_assembly_benchmark
 
 from gearlib.bench.engine import format_benchmark, run_benchmark
 from gearlib.bench.jobs import (
@@ -12,6 +14,6 @@ from gearlib.bench.jobs import (
 )
 from gearlib.bench.kernels import format_kernel_benchmark, run_kernel_benchmark
 
-__all__ = ["STARTUP_PHASES", "format_batch_benchmark", "format_benchmark", "format_kernel_benchmark",
+__all__ = ["STARTUP_PHASES", "format_assembly_benchmark", "format_batch_benchmark", "format_benchmark", "format_kernel_benchmark",
            "format_pipeline_benchmark", "run_batch_benchmark", "run_benchmark", "run_kernel_benchmark",
-           "run_pipeline_benchmark"]
+           "run_assembly_benchmark", "run_pipeline_benchmark"]

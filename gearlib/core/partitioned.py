@@ -22,7 +22,7 @@ import pyarrow.parquet as pq
 
 from gearlib.core.io import atomic_dir, gearlib_schema
 
-GROUP_BYTES = 32 * 2**20
+GROUP_BYTES = 8 * 2**20
 """Default size of a row group [bytes of Arrow memory]: the rows buffered before a write."""
 FILE_BYTES = 512 * 2**20
 """Default size after which a part file is closed and the next one begun [bytes of Arrow memory]."""
