@@ -25,6 +25,7 @@ from gearlib.core.channels import DEFAULT_CHANNELS, channel_unit
 from gearlib.core.io import write_parquet
 from gearlib.core.noise_levels import snr_label
 from gearlib.core.parameters import GearPair, check_range, load_config
+from gearlib.data.runs import run_key
 from gearlib.data.schema import WINDOW_UNITS, feature_units, record_units
 from gearlib.physics.faults import run_fault
 from gearlib.physics.gear_errors import draw_ideal
@@ -89,13 +90,13 @@ def write_synthetic_runs(folder: str | Path, n_runs: int, config: dict[str, Any]
     revolutions = revolutions_per_window or int(feat["revolutions_per_window"])
     levels = [snr_label(s) for s in config["noise"]["snr_db"]]
     gears = GearPair.default()
+    ratio = config["gear_pair"]["teeth_gear"] / config["gear_pair"]["teeth_pinion"]  # T_e = T_p z2 / z1
     errors = draw_ideal(np.random.SeedSequence(seed), gears, 1e-8).summary(gears)
     rng = np.random.default_rng(seed)
     out: dict[str, list[Path]] = {"features": [], "windows": [], "records": []}
     for i in range(n_runs):
         run = {**_run(i, list(config["variants"]), config["grid"]), "fs_hz": fs}
-        rid = f"{run['variant']}-q{run['crack_depth_mm']}-T{run['input_torque_Nm']}-n{run['speed_rpm']}-s{run['specimen']}"
-        keys = {"run_id": rid, "variant": run["variant"], **run_fault(run["crack_depth_mm"]),
+        keys = {"run_id": run_key(run), "variant": run["variant"], **run_fault(run["crack_depth_mm"]),
                 "crack_depth_mm": run["crack_depth_mm"], "input_torque_Nm": run["input_torque_Nm"],
                 "speed_rpm": run["speed_rpm"], "profile": "constant", "specimen": np.int32(run["specimen"])}
         samples = round(fs * 60.0 / run["speed_rpm"] * revolutions)
@@ -114,7 +115,8 @@ def write_synthetic_runs(folder: str | Path, n_runs: int, config: dict[str, Any]
         meta = {"run": run, "variation": {"errors": errors, "static_error_rms_m": 1e-6,
                                           "stiffness_factors": {"pinion_shaft.bearing_stiffness_N_per_m": 1.0},
                                           "damping_factors": {"pinion_shaft.bearing_damping_N_s_per_m": 1.0}},
-                "applied_input_torque_Nm": run["input_torque_Nm"], "applied_load_torque_Nm": 2.5 * run["input_torque_Nm"],
+                "applied_input_torque_Nm": run["input_torque_Nm"],
+                "applied_load_torque_Nm": run["input_torque_Nm"] * ratio,
                 "dt_s": 1.0 / fs / 10, "record": {"revolutions": int(feat["record_revolutions"]), "method": "periodic"},
                 "channel_units": {c: channel_unit(c) for c in DEFAULT_CHANNELS}}
         for name, table, units in (("features", pd.DataFrame(rows).assign(**values), feature_units()),

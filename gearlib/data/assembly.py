@@ -117,12 +117,13 @@ def _heads(paths: Sequence[str | Path]) -> pd.DataFrame:
 
 
 def _run_rows(name: str, path: str | Path, heads: pd.DataFrame, run: pd.Series, label: int,
-              profiles: Sequence[str], classes: tuple[list[float], list]) -> pd.DataFrame:
+              config: dict[str, Any], profiles: Sequence[str]) -> pd.DataFrame:
     """One run's rows of table ``name``: as in the table's concatenation (``heads``: :func:`_heads`),
-    labelled, sorted by :data:`_ROW_SORT`; checked to carry ``run``'s keys and finite features."""
+    labelled (class ``label``), sorted by :data:`_ROW_SORT`; checked to carry ``run``'s keys and finite
+    features."""
     rows = pd.concat([heads, pd.read_parquet(path)], ignore_index=True).iloc[len(heads):]
-    rows = with_labels(rows, *classes).sort_values(_ROW_SORT[name], kind="mergesort", ignore_index=True,
-                                                   key=_sort_key(profiles))
+    rows = with_labels(rows, config["grid"]["crack_depth_mm"], fault_cases(config)).sort_values(
+        _ROW_SORT[name], kind="mergesort", ignore_index=True, key=_sort_key(profiles))
     keys, want = rows[_RUN_SORT].drop_duplicates(), [*run[["variant"]], label, *run[_RUN_SORT[2:]]]
     if len(keys) != 1 or keys.iloc[0].tolist() != want:
         raise ValueError(f"{path}: its rows' {_RUN_SORT} are not all its run's {want} (from the features' metadata)")
@@ -151,7 +152,8 @@ def build_dataset(feature_paths: Sequence[str | Path], window_paths: Sequence[st
         The configuration the runs were made with (its ``grid.crack_depth_mm`` and ``faults`` are the
         classes, :func:`gearlib.data.runs.labels`; ``grid.profiles`` orders the profile points).
     group_bytes, file_bytes : int
-        Row-group and part size of the tables [bytes of Arrow memory] (:func:`gearlib.core.partitioned.partitioned_table`).
+        Row-group and part size of the tables [bytes of Arrow memory]
+        (:func:`gearlib.core.partitioned.partitioned_table`).
 
     Returns
     -------
@@ -174,12 +176,11 @@ def build_dataset(feature_paths: Sequence[str | Path], window_paths: Sequence[st
         for name, head in heads.items():
             labelled = with_labels(head, crack_depths, cases)
             writers[name] = stack.enter_context(partitioned_table(
-                out / TABLE_PATHS[name], PARTITION, pa.Schema.from_pandas(labelled, preserve_index=False), provenance, units[name],
-                window_write_options(labelled) if name != "features" else None, group_bytes, file_bytes))
+                out / TABLE_PATHS[name], PARTITION, pa.Schema.from_pandas(labelled, preserve_index=False), provenance,
+                units[name], window_write_options(labelled) if name != "features" else None, group_bytes, file_bytes))
         for position, (_, run) in zip(order, runs.iterrows()):
             label = classes[(run["fault"], run["severity"])][0]
             for name, paths in inputs.items():
-                writers[name].write(_run_rows(name, paths[position], heads[name], run, label, profiles,
-                                              (crack_depths, cases)))
+                writers[name].write(_run_rows(name, paths[position], heads[name], run, label, config, profiles))
         write_parquet(runs, out / TABLE_PATHS["runs"], provenance, run_units(runs))
     return {name: out / path for name, path in TABLE_PATHS.items()}
