@@ -13,6 +13,7 @@ import pytest
 
 from gearlib.core import seeds
 from gearlib.core.channels import DRIVE_CHANNELS
+from gearlib.core.io import read_table
 from gearlib.core.parameters import ParameterError, load_config, merge_config, validate_config
 from gearlib.core.variants import variant_config
 from gearlib.data.assembly import build_dataset
@@ -154,7 +155,7 @@ def test_assembly_with_profile_runs_keeps_the_constant_rows_as_without(tmp_path)
                             merge_config(config, {"grid": {"profile_torques_Nm": []}}))
     with_ = build_dataset(paths["f"], paths["w"], paths["r"], tmp_path / "with", config)
     for name in ("features", "windows", "records", "runs"):
-        a, b = pd.read_parquet(without[name]), pd.read_parquet(with_[name])
+        a, b = read_table(without[name]), read_table(with_[name])
         assert b["profile"].tolist() == sorted(b["profile"], key=lambda p: p != "constant")
         kept = b[b["profile"] == "constant"].reset_index(drop=True)
         # the idealised windows gain tacho_pulses_s (the profile rows' encoder pulses), null in the constant rows
