@@ -1,4 +1,5 @@
-"""Tests of gearlib.bench's job timing and kernel comparison (the RK4-against-scipy benchmark is run by the CLI only).
+"""Tests of gearlib.bench's job timing, kernel comparison and assembly memory (the RK4-against-scipy benchmark is run
+by the CLI only; the assembly's memory bound is tested in tests/test_assembly_memory.py).
 
 Each job runs in a fresh interpreter; its phases must come in order and fit in its wall time,
 and a job covering more runs must spend a smaller share of its CPU time starting up (the start-up
@@ -7,7 +8,10 @@ phases do not depend on the number of runs), which is what the workflow's layout
 
 from pathlib import Path
 
+import pytest
+
 from gearlib import bench
+from gearlib.core.parameters import ParameterError
 
 TEST_CONFIG = Path(__file__).resolve().parents[1] / "config" / "test.yaml"
 
@@ -32,3 +36,14 @@ def test_kernel_benchmark_times_every_variant_on_the_same_steps():
     for name in ("actual", "ramp", "sinusoidal", "random_load"):
         assert result[f"{name}_ratio"] == result[f"{name}_cpu_s"] / result["nominal_cpu_s"] > 0
     assert "nominal kernel's time" in bench.format_kernel_benchmark(result)
+
+
+def test_assembly_benchmark_measures_both_sizes_and_refuses_no_runs():
+    result = bench.run_assembly_benchmark(runs=1, factor=2)
+    assert result["runs"] == [1, 2] and result[2]["windows_bytes"] > result[1]["windows_bytes"] > 0
+    for n in (1, 2):
+        for mode in ("stream", "concat"):
+            assert result[n][mode]["peak_rss_bytes"] >= result[n][mode]["imports_rss_bytes"] > 0
+    assert "peak RSS ratio 2/1 runs: assembly" in bench.format_assembly_benchmark(result)
+    with pytest.raises(ParameterError, match="--runs"):
+        bench.run_assembly_benchmark(runs=0)

@@ -168,17 +168,21 @@ def run_assembly_benchmark(config_path: str | None = None, runs: int = 20, facto
 
 
 def format_assembly_benchmark(result: dict[str, Any]) -> str:
-    """The figures of :func:`run_assembly_benchmark` as a table."""
+    """The figures of :func:`run_assembly_benchmark` as a table: peak RSS, and its growth over the
+    interpreter's own after its imports."""
     small, large = result["runs"]
     lines = [f"dataset assembly, synthetic runs of the configuration ({result['write_s']:.0f} s to write them)",
-             f"{'runs':>6} {'windows MB':>11} {'assembly peak MB':>17} {'(after imports)':>16} {'s':>6} "
-             f"{'all windows held MB':>20}"]
+             f"{'runs':>6} {'windows MB':>11} {'assembly: peak MB':>18} {'above imports':>14} {'s':>6} "
+             f"{'all windows held: peak MB':>26} {'above imports':>14}"]
     for n in (small, large):
         r = result[n]
-        lines.append(f"{n:>6} {r['windows_bytes'] / 1e6:>11.1f} {r['stream']['peak_rss_bytes'] / 1e6:>17.0f} "
-                     f"{r['stream']['imports_rss_bytes'] / 1e6:>16.0f} {r['stream']['seconds']:>6.1f} "
-                     f"{r['concat']['peak_rss_bytes'] / 1e6:>20.0f}")
-    ratio = result[large]["stream"]["peak_rss_bytes"] / result[small]["stream"]["peak_rss_bytes"]
-    held = result[large]["concat"]["peak_rss_bytes"] / result[small]["concat"]["peak_rss_bytes"]
-    lines.append(f"peak RSS ratio {large}/{small} runs: assembly {ratio:.2f}, all windows held {held:.2f}")
+        stream, held = r["stream"], r["concat"]
+        lines.append(f"{n:>6} {r['windows_bytes'] / 1e6:>11.1f} {stream['peak_rss_bytes'] / 1e6:>18.0f} "
+                     f"{(stream['peak_rss_bytes'] - stream['imports_rss_bytes']) / 1e6:>14.0f} "
+                     f"{stream['seconds']:>6.1f} {held['peak_rss_bytes'] / 1e6:>26.0f} "
+                     f"{(held['peak_rss_bytes'] - held['imports_rss_bytes']) / 1e6:>14.0f}")
+    ratio = {mode: result[large][mode]["peak_rss_bytes"] / result[small][mode]["peak_rss_bytes"]
+             for mode in ("stream", "concat")}
+    lines.append(f"peak RSS ratio {large}/{small} runs: assembly {ratio['stream']:.2f}, "
+                 f"all windows held {ratio['concat']:.2f}")
     return "\n".join(lines)
