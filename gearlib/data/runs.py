@@ -165,7 +165,7 @@ def _noisy_record(signals: pd.DataFrame, run: dict[str, Any], config: dict[str, 
                 elif channel in adc:
                     record = quantise(record, sensor.adc.bits, adc[channel], channel)
                 # Features are computed from the stored precision, so users recomputing them from
-                # windows.parquet get the same numbers.
+                # the published windows get the same numbers.
                 yield level.label, channel, record.astype(dtype), clipped
 
     return windows, average_ladder(feat_cfg["record_revolutions"]), pulses, noisy()
