@@ -3,7 +3,8 @@
 Synthetic per-run features, windows and records files (:func:`write_synthetic_runs`: the shapes of the
 configuration's, random values) are assembled by :func:`gearlib.data.assembly.build_dataset` in a fresh
 interpreter, for N and k·N runs; the interpreter reports its peak resident set size
-(``ru_maxrss``), before and after the assembly. For comparison a fresh interpreter is measured holding
+(``VmHWM`` of ``/proc/self/status``: ``ru_maxrss`` would report a larger parent's, which Linux carries
+over fork and exec), before and after the assembly. For comparison a fresh interpreter is measured holding
 every run's windows at once (one :func:`pandas.concat`, what an in-memory assembly holds at least).
 A streaming assembly's peak does not grow with the runs; the concatenation's grows with their windows.
 """
@@ -37,12 +38,15 @@ from gearlib.signals.records import average_ladder
 # "trace", the peaks of what Python (numpy included) and Arrow allocated: exact, where the RSS also
 # holds what the allocators keep of freed memory.
 _CHILD = r"""
-import json, resource, sys, time, tracemalloc
+import json, sys, time, tracemalloc
 import pandas as pd
 import pyarrow as pa
 from gearlib.data.assembly import build_dataset
+def peak_kib():
+    with open("/proc/self/status") as fh:
+        return int(next(line for line in fh if line.startswith("VmHWM:")).split()[1])
 job = json.load(open(sys.argv[1]))
-before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+before = peak_kib()
 if job["trace"]:
     tracemalloc.start()
 arrow_before = pa.total_allocated_bytes()
@@ -53,7 +57,7 @@ else:
     held = pd.concat([pd.read_parquet(p) for p in job["windows"]], ignore_index=True)
 seconds = time.perf_counter() - start
 traced = tracemalloc.get_traced_memory()[1] if job["trace"] else None
-print(json.dumps({"imports_kib": before, "peak_kib": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss,
+print(json.dumps({"imports_kib": before, "peak_kib": peak_kib(),
                   "seconds": seconds, "python_peak_bytes": traced,
                   "arrow_peak_bytes": pa.default_memory_pool().max_memory() - arrow_before}))
 """
