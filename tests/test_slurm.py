@@ -114,7 +114,7 @@ def records(cwd: Path) -> list[dict]:
 def dataset_files(cwd: Path) -> dict[str, str]:
     """SHA-256 of every Parquet file (signals, features, windows, dataset) and every dataset file."""
     data = cwd / "data"
-    paths = set(data.rglob("*.parquet")) | set((data / "dataset").iterdir())
+    paths = set(data.rglob("*.parquet")) | {p for p in (data / "dataset").rglob("*") if p.is_file()}
     return {str(p.relative_to(data)): sha256(p) for p in sorted(paths)}
 
 
