@@ -305,7 +305,7 @@ benchmark:
     baseline_indicators: [na4_star, nb4_star, residual_bl_kurtosis, difference_bl_kurtosis,   # in place of
                           residual_bl_energy, difference_bl_energy, delta_fm4, delta_ser]   # indicators there
     baselines_with_specimen: [global]  # the specimen baseline is already this gearbox at this torque and speed
-  averaging:                       # detection per revolutions averaged N (gearlib.ml.averaging, records.parquet):
+  averaging:                       # detection per revolutions averaged N (gearlib.ml.averaging, the records table):
                                    # benchmark.detection with these keys replaced
     one_class: [mahalanobis]       # the other one-class models and the classifier were this section's best detector
     supervised: []                 # in 11 of 60 cells, by at most 0.033 balanced accuracy (1 %), for 870 detector

@@ -2,7 +2,7 @@
 
 A monitoring system does not alarm on one revolution: it averages N revolutions of a record
 (the time-synchronous average), in which the sensor noise falls as 1/N in variance while the
-crack's once-per-revolution signature stays. ``records.parquet`` holds every indicator of the
+crack's once-per-revolution signature stays. The records table (``data/dataset/records/``) holds every indicator of the
 average of each run's first N revolutions (:mod:`gearlib.signals.records`); here the detectors of
 :mod:`gearlib.ml.detection` are trained, calibrated and scored on it at each N in turn, with the same
 folds, false-alarm rates and POD model, one record (not one window) per run and channel.
@@ -64,7 +64,7 @@ def evaluate_averaging(records: pd.DataFrame, cfg: DetectionConfig, bench: Bench
     Parameters
     ----------
     records : DataFrame
-        The variant's rows of ``records.parquet``.
+        The variant's rows of the records table.
     cfg : DetectionConfig
         :func:`averaging_config`.
     bench : BenchmarkConfig

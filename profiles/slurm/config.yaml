@@ -28,8 +28,7 @@ set-resources:
   fault_stiffness:
     runtime: 3                  # a job takes 3 to 9 s
   dataset:
-    mem_mb: 4000                # holds every window of the dataset in memory
-    runtime: 20
+    runtime: 20                 # streams the runs one at a time, in the default memory (README: The published tables)
   benchmark:
     runtime: 120                # default grid: 26 min on a loaded 2-core machine (11 min of CPU)
   report_benchmark:
