@@ -73,6 +73,23 @@ def test_every_default_target_is_made(run):
         assert (run / target).stat().st_size > 0, target
 
 
+def test_the_benchmark_stage_ran_as_several_jobs(run, test_config):
+    """One job per part (gearlib.ml.parts), one for the saved models and the gather, each with its own log and
+    resource benchmark; the gather read the parts' tables and ran none of their work."""
+    from gearlib.ml.parts import part_names
+
+    names = part_names(test_config["variants"])
+    assert len(names) == 8  # detection and averaging of both variants, transfer, classifiers, faults, speed shift
+    for job in [*names, "models"]:
+        assert (run / f"data/benchmarks/benchmark/{job}.tsv").is_file(), job
+        assert (run / f"data/logs/benchmark/{job}.log").stat().st_size > 0, job
+    for name in names:
+        assert list((run / "data/benchmark/parts" / name).glob("*.parquet")), name
+    assert "classifiers [" in (run / "data/logs/benchmark/classifiers.log").read_text()
+    gather = (run / "data/logs/benchmark.log").read_text()
+    assert "detection: " in gather and "[" not in gather.split("detections: ")[0]  # no progress line: no fits
+
+
 def noise_levels_of(config):
     """Each variant's noise-level labels (gearlib.signals.noise.noise_model of its configuration)."""
     from gearlib.core.variants import variant_config

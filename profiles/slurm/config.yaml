@@ -32,8 +32,19 @@ set-resources:
   dataset:
     mem_mb: 4000                # holds every window of the dataset in memory
     runtime: 20
+  # The benchmark stage as jobs (gearlib.ml.parts): once one job of 26 min on a loaded 2-core machine (11 min
+  # of CPU, 4.2 GB peak) on the default grid, now a part each for detection and averaging per variant, the
+  # crack-model transfer, the classifiers, the fault types and the cross-speed protocol, the saved models and
+  # the gather; each reads the whole features table (and windows or records), hence the single job's memory.
+  benchmark_part:
+    mem_mb: 4000
+    runtime: 30                 # the largest part is a fraction of the stage's 11 CPU minutes (1 thread here)
+  benchmark_models:
+    mem_mb: 4000
+    runtime: 10                 # a few fits at the clean level
   benchmark:
-    runtime: 120                # default grid: 26 min on a loaded 2-core machine (11 min of CPU)
+    mem_mb: 4000                # the gather: every part's tables, the POD fits over every variant
+    runtime: 15
   report_benchmark:
     mem_mb: 4000
 

@@ -5,19 +5,58 @@
 # fault-type benchmark (gearlib.ml.fault_types; its tables empty, with their columns, without them); the
 # cross-speed protocol (gearlib.ml.speed_shift: trained at constant speed, tested under the speed profiles,
 # and the reverse; its tables empty with the status no_profile_rows for a dataset without profile rows).
+# As several jobs (gearlib.ml.parts): one per part (detection and averaging per variant, the crack-model
+# transfer, the classifiers, the fault types, the cross-speed protocol), the saved models, and the gather,
+# which writes what gearlib.ml.stage.write_benchmark writes in one process, byte for byte.
+
+
+rule benchmark_part:
+    input:
+        **BENCHMARK_INPUTS,
+    output:
+        directory("data/benchmark/parts/{part}"),
+    params:
+        benchmark=config["benchmark"],
+    wildcard_constraints:
+        part=BENCHMARK_PART,
+    threads: 2
+    log:
+        "data/logs/benchmark/{part}.log",
+    benchmark:
+        "data/benchmarks/benchmark/{part}.tsv"
+    conda:
+        "../envs/gearlib.yaml"
+    script:
+        "../scripts/benchmark_part.py"
+
+
+rule benchmark_models:
+    input:
+        **BENCHMARK_INPUTS,
+    output:
+        models=directory("data/benchmark/models"),
+    params:
+        benchmark=config["benchmark"],
+    threads: 2
+    log:
+        "data/logs/benchmark/models.log",
+    benchmark:
+        "data/benchmarks/benchmark/models.tsv"
+    conda:
+        "../envs/gearlib.yaml"
+    script:
+        "../scripts/benchmark_models.py"
 
 
 rule benchmark:
     input:
-        features="data/dataset/features.parquet",
-        windows="data/dataset/windows.parquet",
-        records="data/dataset/records.parquet",
+        **BENCHMARK_INPUTS,
+        parts=expand("data/benchmark/parts/{part}", part=BENCHMARK_PARTS),
     output:
         scores="data/benchmark/scores.parquet",
         confusion="data/benchmark/confusion.parquet",
         summary="data/benchmark/summary.parquet",
         summary_md="data/benchmark/summary.md",
-        models=directory("data/benchmark/models"),
         detections="data/benchmark/detections.parquet",
         detection_metrics="data/benchmark/detection_metrics.parquet",
         pod="data/benchmark/pod.parquet",
@@ -40,7 +79,6 @@ rule benchmark:
         speed_shift_headline="data/benchmark/speed_shift_headline.parquet",
     params:
         benchmark=config["benchmark"],
-    threads: 2
     log:
         "data/logs/benchmark.log",
     benchmark:

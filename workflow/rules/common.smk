@@ -1,5 +1,6 @@
 # Helpers of the workflow: the grid, the file names and the checks the schema cannot express.
 import itertools
+import re
 
 import pandas as pd
 from snakemake.utils import Paramspace
@@ -9,6 +10,7 @@ from gearlib.core.channels import DEFAULT_CHANNELS
 from gearlib.sensors.housing import check_resonances
 from gearlib.core.parameters import ParameterError
 from gearlib.core.variants import variant_config
+from gearlib.ml.parts import part_names
 from gearlib.sensors.path import sensor_config
 from gearlib.physics.faults import fault_cases
 from gearlib.dynamics.profile_points import profile_points
@@ -198,10 +200,17 @@ def dataset_files():
     return dataset_tables() + dataset_card_files()
 
 
+# The benchmark stage's parts, one job each (gearlib.ml.parts), and the tables every one of its jobs reads.
+BENCHMARK_PARTS = part_names(config["variants"])
+BENCHMARK_PART = "|".join(re.escape(p) for p in BENCHMARK_PARTS)  # the {part} wildcard: one of them
+BENCHMARK_INPUTS = {"features": "data/dataset/features.parquet", "windows": "data/dataset/windows.parquet",
+                    "records": "data/dataset/records.parquet"}
+
+
 def all_outputs():
-    """Default targets: the dataset, the benchmark and the reports."""
+    """Default targets: the dataset, the benchmark (its saved models a job of their own) and the reports."""
     benchmark = expand("data/benchmark/{name}", name=["scores.parquet", "summary.parquet",
-                                                      "summary.md", "confusion.parquet"])
+                                                      "summary.md", "confusion.parquet", "models"])
     reports = expand("reports/{name}.html", name=["paper", "dataset", "benchmark"] + (["faults"] if FAULT_CASES else []))
     return dataset_files() + benchmark + reports
 
