@@ -73,7 +73,7 @@ def test_the_parts_and_the_gather_write_what_the_single_call_writes_byte_for_byt
                                 windows_path=dataset / "windows.parquet", feature_names=FEATURES,
                                 records_path=dataset / "records.parquet")
     names = parts.part_names(VARIANTS)
-    for name in names:
+    for name in reversed(names):  # each on its own: in any order
         stage.write_part(_bench(dataset), name, dataset / "parts" / name)
     parts.save_models(_bench(dataset), dataset / "gathered" / "models")
     gathered = stage.gather_benchmark(_bench(dataset), {n: stage.read_part(dataset / "parts" / n) for n in names},
