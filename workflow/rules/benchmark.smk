@@ -19,7 +19,9 @@ rule benchmark_part:
         benchmark=config["benchmark"],
     wildcard_constraints:
         part=BENCHMARK_PART,
-    threads: 2
+    # One thread: on 2 cores two parts run at once. Tiny grid, idle machine: 71 s wall for the stage, against 127 s
+    # with 2 threads a part and 61 s for the single job in one process (README: The benchmark stage as jobs).
+    threads: 1
     log:
         "data/logs/benchmark/{part}.log",
     benchmark:
@@ -37,7 +39,7 @@ rule benchmark_models:
         models=directory("data/benchmark/models"),
     params:
         benchmark=config["benchmark"],
-    threads: 2
+    threads: 1
     log:
         "data/logs/benchmark/models.log",
     benchmark:
