@@ -167,20 +167,6 @@ def chunk_baselines(chunk):
     return lambda wildcards: baseline_records(wildcards.variant, chunk)
 
 
-def variant_setting(*keys, of=None):
-    """A params function: ``of`` (simulation_config, features_config) of the job's variant, or its section ``keys``."""
-
-    def value(wildcards):
-        merged = VARIANT_CONFIGS[wildcards.variant]
-        if of is not None:
-            return of(merged)
-        for key in keys:
-            merged = merged[key]
-        return merged
-
-    return value
-
-
 def every_run(pattern):
     """``pattern`` (with ``{variant}``, ``{point}``, ``{specimen}``) for every run of every variant: the
     pitch crack's grid (``{point}`` a crack depth, torque and speed), its profile points (a crack depth, torque

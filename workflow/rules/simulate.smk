@@ -19,9 +19,9 @@ for job, chunk in enumerate(JOB_CHUNKS):
             **run_files("{variant}/crack_depth_mm~{crack_depth_mm}", chunk),
         params:
             runs=crack_depth_runs(chunk),
-            simulation=variant_setting(of=simulation_config),
-            features=variant_setting(of=features_config),
-            baseline=variant_setting("baseline"),
+            simulation=lambda wildcards: simulation_config(VARIANT_CONFIGS[wildcards.variant]),
+            features=lambda wildcards: features_config(VARIANT_CONFIGS[wildcards.variant]),
+            baseline=lambda wildcards: VARIANT_CONFIGS[wildcards.variant]["baseline"],
             crack_depth_mm=lambda wildcards: float(wildcards.crack_depth_mm),
             fault=None,
         threads: 2
@@ -47,9 +47,9 @@ for job, chunk in enumerate(JOB_CHUNKS):
             **run_files("{variant}/fault~{case}", chunk),
         params:
             runs=crack_depth_runs(chunk),
-            simulation=variant_setting(of=simulation_config),
-            features=variant_setting(of=features_config),
-            baseline=variant_setting("baseline"),
+            simulation=lambda wildcards: simulation_config(VARIANT_CONFIGS[wildcards.variant]),
+            features=lambda wildcards: features_config(VARIANT_CONFIGS[wildcards.variant]),
+            baseline=lambda wildcards: VARIANT_CONFIGS[wildcards.variant]["baseline"],
             crack_depth_mm=0.0,
             fault=lambda wildcards: FAULT_CASES[wildcards.case].to_dict(),
         threads: 2
@@ -77,8 +77,8 @@ for job, chunk in enumerate(JOB_CHUNKS):
             records=per_crack_depth("data/features/{variant}/baseline/{point}/specimen_{specimen}.parquet", chunk),
         params:
             runs=crack_depth_runs(chunk),
-            simulation=variant_setting(of=simulation_config),
-            features=variant_setting(of=features_config),
+            simulation=lambda wildcards: simulation_config(VARIANT_CONFIGS[wildcards.variant]),
+            features=lambda wildcards: features_config(VARIANT_CONFIGS[wildcards.variant]),
         threads: 2
         log:
             f"data/logs/baseline/{{variant}}_job{job}.log",
