@@ -2,7 +2,7 @@
 
 import pytest
 
-from gearlib.core.io import read_table, sha256, table_files, table_rows
+from gearlib.core.io import read_list_lengths, read_table, sha256, table_files, table_rows
 from gearlib.core.parameters import ParameterError
 from gearlib.data.card import dataset_card, errors_description
 from test_assembly import tables  # noqa: F401 (fixtures)
@@ -45,7 +45,7 @@ def test_card_names_every_errors_model_it_describes():
 def test_card_refuses_a_crack_model_it_cannot_describe(tables):
     paths, config = tables
     features, runs = read_table(paths["features"]), read_table(paths["runs"])
-    windows = read_table(paths["windows"], columns=["speed_rpm", "profile", "samples"])
+    windows = read_list_lengths(paths["windows"], "samples", ["speed_rpm", "profile"])
     records = read_table(paths["records"], columns=["channel", "revolutions_averaged"])
     config = {**config, "stiffness": {**config["stiffness"], "method": "measured"}}
     with pytest.raises(ParameterError, match="stiffness.method = 'measured' must be one of"):

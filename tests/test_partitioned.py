@@ -5,7 +5,7 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 import pytest
 
-from gearlib.core.io import read_metadata, read_table, read_units, table_files, table_rows, write_parquet
+from gearlib.core.io import read_list_lengths, read_metadata, read_table, read_units, table_files, table_rows, write_parquet
 from gearlib.core.partitioned import partitioned_table
 
 
@@ -31,6 +31,21 @@ def test_parts_rows_and_metadata(tmp_path):
                            tmp_path / "one.parquet")
     pd.testing.assert_frame_equal(table, pd.read_parquet(single))  # the dtypes of one file
     assert all(read_metadata(f)["k"] == 1 and read_units(f) == {"x_m": "m"} for f in files)
+
+
+def test_list_lengths_read_in_batches_across_parts(tmp_path):
+    lists = [[0.5] * (i % 7) for i in range(40)]
+    schema = pa.schema([("variant", pa.string()), ("i", pa.int64()), ("samples", pa.list_(pa.float64()))])
+    with partitioned_table(tmp_path / "t", "variant", schema, {}, {}, group_bytes=1, file_bytes=400) as w:
+        for variant, start in (("a", 0), ("a", 10), ("a", 20), ("b", 30)):
+            w.write(pd.DataFrame({"variant": variant, "i": range(start, start + 10),
+                                  "samples": lists[start:start + 10]}))
+    assert len(table_files(tmp_path / "t")) == 3
+    # batches of 3 rows cut the row groups of 10, so each batch's lengths must land on its own rows
+    lengths = read_list_lengths(tmp_path / "t", "samples", ["variant", "i"], batch_rows=3)
+    assert lengths["i"].tolist() == list(range(40))
+    assert lengths["samples_length"].tolist() == [len(s) for s in lists] == [i % 7 for i in range(40)]
+    assert lengths["variant"].tolist() == ["a"] * 30 + ["b"] * 10
 
 
 def test_refuses_a_partition_out_of_order_and_leaves_nothing(tmp_path):

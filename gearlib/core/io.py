@@ -25,6 +25,7 @@ from typing import Any
 
 import pandas as pd
 import pyarrow as pa
+import pyarrow.compute as pc
 import pyarrow.parquet as pq
 
 from gearlib import __version__
@@ -192,6 +193,23 @@ def read_table(path: str | Path, columns: list[str] | None = None,
     """
     files = table_files(path)
     return pq.read_table(files, columns=columns, filters=filters, partitioning=None).to_pandas()
+
+
+def read_list_lengths(path: str | Path, column: str, columns: list[str],
+                      batch_rows: int = 1024) -> pd.DataFrame:
+    """``columns`` of a table (:func:`table_files`) and the length of each row's list in the list
+    column ``column``, as ``<column>_length``, read in batches of ``batch_rows`` rows.
+
+    The lists are never held beyond a batch, so the memory needed is that of ``columns`` and one
+    batch whatever the size of the table (the windows' ``samples`` of a large grid are gigabytes).
+    """
+    frames = []
+    for f in table_files(path):
+        for batch in pq.ParquetFile(f).iter_batches(batch_size=batch_rows, columns=[*columns, column]):
+            frame = batch.select(columns).to_pandas()
+            frame[f"{column}_length"] = pc.list_value_length(batch.column(column)).to_numpy()
+            frames.append(frame)
+    return pd.concat(frames, ignore_index=True)
 
 
 def read_schema(path: str | Path) -> pa.Schema:

@@ -58,8 +58,9 @@ def dataset_card(features: pd.DataFrame, windows: pd.DataFrame, runs: pd.DataFra
     """The dataset card (``README.md``): content, what the benchmark found, columns and units,
     parameters, how it was made.
 
-    ``windows`` needs ``speed_rpm``, ``profile`` and ``samples``, ``records`` ``channel`` and
-    ``revolutions_averaged``; ``sizes`` gives the bytes of the ``features``, ``windows``,
+    ``features`` needs ``channel`` (and ``baseline_id`` if the tables have baselines), ``windows``
+    ``speed_rpm``, ``profile`` and ``samples_length`` (the samples of each window,
+    :func:`gearlib.core.io.read_list_lengths`), ``records`` ``channel`` and ``revolutions_averaged``; ``sizes`` gives the bytes of the ``features``, ``windows``,
     ``records`` and ``runs`` tables (all their files); ``files`` holds every file of the tables: its path
     in the dataset folder, rows, bytes and sha256; ``findings`` is :func:`gearlib.publish.card.benchmark_findings`.
     """
@@ -75,7 +76,7 @@ def dataset_card(features: pd.DataFrame, windows: pd.DataFrame, runs: pd.DataFra
     by_type = {c.fault: [d for d in cases if d.fault == c.fault] for c in cases}
     fault_rows = [(f"`{fault}`", ", ".join(f"{c.severity:g}" for c in same) + (f" {same[0].unit}" if same[0].unit else ""),
                    ", ".join(f"{k} = {v:g}" for k, v in same[0].parameters) or "—") for fault, same in by_type.items()]
-    lengths = windows[windows["profile"] == CONSTANT].groupby("speed_rpm")["samples"].first().map(len)
+    lengths = windows[windows["profile"] == CONSTANT].groupby("speed_rpm")["samples_length"].first()
     points = profile_points(config)
     profile_rows = [(f"`{p.name}`", p.parameters["kind"], f"{p.speed_rpm:g}",
                      ", ".join(f"{k} = {v:g}" for k, v in p.parameters.items() if k not in ("kind", "speed_rpm")))

@@ -11,7 +11,7 @@ a file object per part for its sha256 and size, and a glob of its parts in the f
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any, Sequence
+from typing import Any, Mapping, Sequence
 
 import pyarrow as pa
 import yaml
@@ -75,12 +75,14 @@ def _glob(path: Path) -> str:
     return path.name if path.is_file() else f"{path.name}/{PART_GLOB}"
 
 
-def datapackage(paths: dict[str, Path], config: dict[str, Any]) -> dict[str, Any]:
+def datapackage(paths: dict[str, Path], config: dict[str, Any], digests: Mapping[Path, str]) -> dict[str, Any]:
     """The Frictionless Data Package descriptor, with the sha256 of every file in ``paths``.
 
     ``paths`` holds the tables (:data:`~gearlib.data.schema.TABLES`), ``card`` and ``croissant``. A
     partitioned table is one resource per part file, named by its path
-    (``features/variant-idealised/part-00000``), each with the table's schema.
+    (``features/variant-idealised/part-00000``), each with the table's schema. ``digests`` gives
+    the hex sha256 of every table file (:func:`gearlib.core.io.table_files`), hashed once by the
+    caller for the card, this and :func:`croissant`; the card's and Croissant's own are computed here.
     """
     resources = []
     for name, fields in _stored_fields(paths, config).items():
@@ -91,7 +93,7 @@ def datapackage(paths: dict[str, Path], config: dict[str, Any]) -> dict[str, Any
             resources.append({
                 "name": relative.removesuffix(".parquet").replace("=", "-").lower(), "path": relative,
                 "title": TABLES[name], "format": "parquet", "mediatype": "application/vnd.apache.parquet",
-                "hash": f"sha256:{sha256(path)}", "schema": schema,
+                "hash": f"sha256:{digests[path]}", "schema": schema,
             })
     for name, title, fmt, mediatype in (("card", "dataset card", "md", "text/markdown"),
                                         ("croissant", "Croissant 1.0 metadata", "json", "application/ld+json")):
@@ -155,7 +157,7 @@ _CROISSANT_CONTEXT = {
 }
 
 
-def croissant(paths: dict[str, Path], config: dict[str, Any]) -> dict[str, Any]:
+def croissant(paths: dict[str, Path], config: dict[str, Any], digests: Mapping[Path, str]) -> dict[str, Any]:
     """Croissant 1.0 metadata of the dataset: its files with sha256, record sets and fields.
 
     One record set per table (:data:`~gearlib.data.schema.TABLES`), one field per column, typed from the stored
@@ -164,6 +166,7 @@ def croissant(paths: dict[str, Path], config: dict[str, Any]) -> dict[str, Any]:
     classification target :data:`~gearlib.data.schema.LABEL` carries the ``cr:Label`` data type.
     Every file is a file object with its sha256 and size; a partitioned table's record set reads
     the file set of its parts (``features-files``: ``includes`` its glob), one file's its file object.
+    ``digests`` gives the hex sha256 of every table file, as for :func:`datapackage`.
     """
     ds = config["dataset"]
     distribution, record_sets = [], []
@@ -173,7 +176,7 @@ def croissant(paths: dict[str, Path], config: dict[str, Any]) -> dict[str, Any]:
             distribution.append({
                 "@type": "cr:FileObject", "@id": relative, "name": relative, "description": TABLES[name],
                 "contentUrl": relative, "contentSize": f"{part.stat().st_size} B",
-                "encodingFormat": "application/x-parquet", "sha256": sha256(part),
+                "encodingFormat": "application/x-parquet", "sha256": digests[part],
             })
         source = {"fileObject": {"@id": path.name}}
         if path.is_dir():

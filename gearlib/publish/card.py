@@ -14,7 +14,8 @@ from typing import Any, Mapping
 
 import pandas as pd
 
-from gearlib.core.io import atomic_path, read_metadata, read_table, sha256, table_files, table_rows, table_sha256
+from gearlib.core.io import (atomic_path, read_list_lengths, read_metadata, read_schema, read_table, sha256, table_files,
+                             table_rows, table_sha256)
 from gearlib.core.templates import render
 from gearlib.data.card import dataset_card
 from gearlib.data.descriptors import card_front_matter, croissant, datapackage
@@ -101,20 +102,25 @@ def write_card(out_dir: str | Path, config: dict[str, Any], detection_metrics_pa
     paths = {name: out / path for name, path in TABLE_PATHS.items()}
     findings = benchmark_findings(paths["features"], detection_metrics_path, pod_path, benchmark, fault_paths,
                                   speed_shift_paths)
-    features, runs = read_table(paths["features"]), read_table(paths["runs"])
-    windows = read_table(paths["windows"], columns=["speed_rpm", "profile", "samples"])
+    # the card needs the features' channels, rows and whether they have baselines: not their values
+    features = read_table(paths["features"], columns=[c for c in ("channel", "baseline_id")
+                                                      if c in read_schema(paths["features"]).names])
+    runs = read_table(paths["runs"])
+    windows = read_list_lengths(paths["windows"], "samples", ["speed_rpm", "profile"])
     records = read_table(paths["records"], columns=["channel", "revolutions_averaged"])
     files = {name: table_files(path) for name, path in paths.items()}
+    # each part hashed once, for the card's file list, the datapackage and the Croissant
+    digests = {f: sha256(f) for parts in files.values() for f in parts}
     card = card_front_matter(paths, config) + dataset_card(
         features, windows, runs, records, {**config, "benchmark": benchmark}, read_metadata(paths["features"])["channel_units"],
         {name: sum(f.stat().st_size for f in parts) for name, parts in files.items()},
-        [(f.relative_to(out).as_posix(), table_rows(f), f.stat().st_size, sha256(f)) for parts in files.values()
+        [(f.relative_to(out).as_posix(), table_rows(f), f.stat().st_size, digests[f]) for parts in files.values()
          for f in parts], findings)
     with atomic_path(out / "README.md") as tmp:
         tmp.write_text(card, encoding="utf-8")
     paths["card"] = out / "README.md"
     for name, file, describe in (("croissant", "croissant.json", croissant), ("datapackage", "datapackage.json", datapackage)):
         with atomic_path(out / file) as tmp:
-            tmp.write_text(json.dumps(describe(paths, config), indent=2, ensure_ascii=False) + "\n", encoding="utf-8")
+            tmp.write_text(json.dumps(describe(paths, config, digests), indent=2, ensure_ascii=False) + "\n", encoding="utf-8")
         paths[name] = out / file
     return paths
