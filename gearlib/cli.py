@@ -124,9 +124,16 @@ def _add_bench(sub: argparse._SubParsersAction) -> None:
                       help="the angle-indexed RK4 kernel against the constant-speed one, interleaved in one process")
     what.add_argument("--assembly", action="store_true",
                       help="peak RSS of the dataset assembly of N and 8N synthetic runs, each in a fresh interpreter")
+    what.add_argument("--grid-cost", metavar="RUN_DIR",
+                      help="wall time of the grid of --target on N nodes, projected from the benchmark files of a "
+                           "finished run in RUN_DIR (of --config)")
     p.add_argument("--runs", type=int, default=20, metavar="N", help="runs of the smaller assembly (--assembly)")
+    p.add_argument("--target", metavar="FILE", help="the grid to cost (--grid-cost), e.g. config/huge.yaml")
+    p.add_argument("--reference", nargs=2, metavar=("RUN_DIR", "FILE"),
+                   help="a smaller finished run and its config, for each job's growth exponent (--grid-cost)")
+    p.add_argument("--nodes", type=int, nargs="+", default=[1, 10, 100], help="numbers of 2-core nodes (--grid-cost)")
     p.add_argument("--config", default=None, metavar="FILE",
-                   help="YAML overriding the defaults (--pipeline, --batch, --assembly)")
+                   help="YAML overriding the defaults (--pipeline, --batch, --assembly; --grid-cost: the run's)")
     p.set_defaults(func=_run_bench)
 
 
@@ -139,6 +146,12 @@ def _run_bench(args: argparse.Namespace) -> int:
         result, text = bench.run_batch_benchmark(args.config), bench.format_batch_benchmark
     elif args.mesh_angle:
         result, text = bench.run_kernel_benchmark(), bench.format_kernel_benchmark
+    elif args.grid_cost:
+        if not args.target:
+            raise ParameterError("--grid-cost needs --target FILE, the configuration of the grid to cost")
+        reference = args.reference or (None, None)
+        result = bench.grid_cost(args.grid_cost, args.config, args.target, args.nodes, *reference)
+        text = bench.format_grid_cost
     elif args.assembly:
         result, text = bench.run_assembly_benchmark(args.config, args.runs), bench.format_assembly_benchmark
     else:

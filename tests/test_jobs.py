@@ -1,6 +1,7 @@
 """Tests of gearlib.data.jobs: the simulate job's driver and the cut of a grid into jobs (tests/test_workflow.py
 and tests/test_slurm.py run them for real)."""
 
+import json
 import math
 from pathlib import Path
 
@@ -9,7 +10,7 @@ import pytest
 from gearlib.core.io import sha256
 from gearlib.core.parameters import ParameterError, load_config
 from gearlib.core.variants import variant_config
-from gearlib.data.jobs import job_chunks, write_baselines, write_runs
+from gearlib.data.jobs import job_chunks, listed_files, write_baselines, write_manifest, write_runs
 from gearlib.physics.stiffness_table import stiffness_table_from_config
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -36,6 +37,24 @@ def test_job_chunks_are_the_fewest_even_jobs_covering_every_run_once(n_runs, run
     assert [i for chunk in chunks for i in chunk] == list(range(n_runs))  # in order, each once
     sizes = [len(chunk) for chunk in chunks]
     assert max(sizes) <= runs_per_job and max(sizes) - min(sizes) <= 1
+
+
+def test_manifests_vouch_for_the_files_a_job_reads_and_refuse_unlisted_or_missing_ones(tmp_path):
+    files = {kind: [str(tmp_path / f"{kind}_{i}.parquet") for i in range(5)] for kind in ("features", "windows")}
+    for listed in files.values():
+        for f in listed:
+            Path(f).write_bytes(b"x")
+    first = write_manifest(tmp_path / "a" / "job0.json", {k: v[:3] for k, v in files.items()})
+    second = write_manifest(tmp_path / "a" / "job1.json", {k: v[3:] for k, v in files.items()})
+    assert json.loads(first.read_text()) == {k: v[:3] for k, v in files.items()}
+    # the expected files in the order asked for, a subset of those listed included
+    assert listed_files([first, second], files) == files
+    assert listed_files([second, first], {"features": files["features"][::-1]}) == {"features": files["features"][::-1]}
+    with pytest.raises(ValueError, match="2 files are listed by none of the 1 job manifests, e.g. .*features_3"):
+        listed_files([first], {"features": files["features"]})
+    Path(files["windows"][4]).unlink()
+    with pytest.raises(ValueError, match="1 files listed by the job manifests are missing, e.g. .*windows_4"):
+        listed_files([first, second], files)
 
 
 def test_job_chunks_refuse_fewer_than_one_run_per_job_naming_the_key():

@@ -3,11 +3,13 @@
 The workflow's simulate and baseline jobs: the runs are integrated a few at a time
 (:func:`gearlib.dynamics.variation.simulate_runs`), each one's signals file written, then its
 features and windows (:func:`gearlib.data.runs.write_run_tables`) or its baseline record
-(:func:`gearlib.data.runs.baseline_record`) made from the written file, as a separate job would.
+(:func:`gearlib.data.runs.baseline_record`) made from the written file, as a separate job would. Last, the
+job writes its manifest (:func:`write_manifest`): the list of its files, which the jobs after it depend on.
 """
 
 from __future__ import annotations
 
+import json
 import multiprocessing
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
@@ -17,16 +19,29 @@ import numpy as np
 import pandas as pd
 
 from gearlib.core.channels import channel_unit
-from gearlib.core.io import read_metadata, read_units, write_parquet
+from gearlib.core.io import atomic_path, read_metadata, read_units, write_parquet
 from gearlib.core.parameters import ParameterError
 from gearlib.data.runs import baseline_id, baseline_record, read_record, run_id, write_run_tables
 from gearlib.data.schema import baseline_record_units
-from gearlib.dynamics.profile_points import ProfilePoint, transient_end_s
+from gearlib.dynamics.profile_points import ProfilePoint, profile_points, transient_end_s
 from gearlib.dynamics.simulate import SimulationDiverged
 from gearlib.dynamics.variation import simulate_runs
 from gearlib.physics.faults import FaultCase
 from gearlib.sensors.path import sensor_config
 from gearlib.signals.windows import profile_record_s, record_spans_s
+
+
+def depth_runs(config: dict[str, Any]) -> list[tuple]:
+    """The runs of one variant and crack depth (or tooth fault case, or a variant's baseline records), which share
+    one stiffness table, in the order of their files: (input torque T_p [N·m], speed [rpm], specimen) of every
+    operating point of the grid (torque-major) and specimen, then (T_p, n(0) [rpm], specimen,
+    :meth:`~gearlib.dynamics.profile_points.ProfilePoint.to_dict`) of every profile point at every torque of
+    ``grid.profile_torques_Nm`` and specimen. The simulate jobs are cuts of this list (:func:`job_chunks`)."""
+    grid, specimens = config["grid"], range(config["specimens"]["count"])
+    points = [(float(T), float(n)) for T in sorted(grid["input_torque_Nm"]) for n in sorted(grid["speed_rpm"])]
+    profiled = [(float(T), point) for point in profile_points(config) for T in sorted(grid.get("profile_torques_Nm") or [])]
+    return ([(T, n, s) for T, n in points for s in specimens]
+            + [(T, point.speed_rpm, s, point.to_dict()) for T, point in profiled for s in specimens])
 
 
 def job_chunks(n_runs: int, runs_per_job: int) -> list[range]:
@@ -45,6 +60,49 @@ def job_chunks(n_runs: int, runs_per_job: int) -> list[range]:
         return []
     bounds = np.linspace(0, n_runs, -(-n_runs // runs_per_job) + 1).round().astype(int)
     return [range(a, b) for a, b in zip(bounds[:-1], bounds[1:])]
+
+
+def write_manifest(path: str | Path, files: dict[str, Sequence[str]]) -> Path:
+    """Write a job's manifest at ``path``: its files of each kind (``signals``, ``features``, ...), in the
+    order of its runs, as JSON. Written after every one of them, so a manifest stands for a finished job.
+
+    The workflow's later jobs take the manifests as inputs in place of the files they read (and check those
+    with :func:`listed_files`): Snakemake matches each input file against the outputs of every rule, and
+    with one input per run file that match grows as the number of runs times the number of simulate rules
+    (minutes for ``config/huge.yaml``).
+    """
+    with atomic_path(path) as tmp:
+        tmp.write_text(json.dumps({kind: list(paths) for kind, paths in files.items()}, indent=1) + "\n",
+                       encoding="utf-8")
+    return Path(path)
+
+
+def listed_files(manifests: Sequence[str | Path], expected: dict[str, Sequence[str]]) -> dict[str, list[str]]:
+    """The files ``expected`` of each kind (``features``, ``records``, ...), after checking that the manifests
+    (:func:`write_manifest`) of the jobs that wrote them list every one, and that each exists.
+
+    The workflow says which files a job reads (from the configuration); the manifests, written last by the
+    jobs, say which exist complete. A manifest of an earlier cut of the grid (kept by ``--rerun-triggers
+    mtime`` after ``jobs.runs_per_job`` or the grid changed) may list other files: what it does not list is
+    refused, not read.
+
+    Raises
+    ------
+    ValueError
+        If an expected file is not listed by the manifests, or is missing.
+    """
+    listed: set[str] = set()
+    for path in manifests:
+        listed.update(f for files in json.loads(Path(path).read_text(encoding="utf-8")).values() for f in files)
+    unlisted = [f for files in expected.values() for f in files if f not in listed]
+    if unlisted:
+        raise ValueError(f"{len(unlisted)} files are listed by none of the {len(manifests)} job manifests, e.g. "
+                         f"{unlisted[0]}: the jobs that write them have not run for this grid (run without "
+                         "--rerun-triggers mtime)")
+    missing = [f for files in expected.values() for f in files if not Path(f).is_file()]
+    if missing:
+        raise ValueError(f"{len(missing)} files listed by the job manifests are missing, e.g. {missing[0]}")
+    return {kind: [str(f) for f in files] for kind, files in expected.items()}
 
 
 def job_runs(simulation_config: dict[str, Any], crack_depth_mm: float, runs: Sequence[tuple],

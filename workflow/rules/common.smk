@@ -10,7 +10,7 @@ from gearlib.core.channels import DEFAULT_CHANNELS
 from gearlib.sensors.housing import check_resonances
 from gearlib.core.parameters import ParameterError
 from gearlib.core.variants import variant_config
-from gearlib.data.jobs import job_chunks
+from gearlib.data.jobs import depth_runs, job_chunks
 from gearlib.ml.parts import part_names
 from gearlib.sensors.path import sensor_config
 from gearlib.physics.faults import fault_cases
@@ -112,10 +112,12 @@ POINTS = list(dict.fromkeys((T, n) for _, T, n in grid_table(config).itertuples(
 # every torque of grid.profile_torques_Nm: (input torque, point), after the constant points.
 PROFILE_POINTS = [(float(T), point) for point in profile_points(config)
                   for T in sorted(config["grid"].get("profile_torques_Nm") or [])]
-# Those runs cut into simulate jobs of at most jobs.runs_per_job (gearlib.data.jobs.job_chunks), so that a job's
-# work outweighs its start-up (Python, imports, numba's cache) and the number of jobs grows with the grid: each
-# job's runs as a range of indices into crack_depth_runs(). A variant's baseline records are cut the same way.
-JOB_CHUNKS = job_chunks((len(POINTS) + len(PROFILE_POINTS)) * len(SPECIMENS), config["jobs"]["runs_per_job"])
+# Those runs (gearlib.data.jobs.depth_runs) cut into simulate jobs of at most jobs.runs_per_job
+# (gearlib.data.jobs.job_chunks), so that a job's work outweighs its start-up (Python, imports, numba's cache) and
+# the number of jobs grows with the grid: each job's runs as a range of indices into DEPTH_RUNS. A variant's
+# baseline records are cut the same way.
+DEPTH_RUNS = depth_runs(config)
+JOB_CHUNKS = job_chunks(len(DEPTH_RUNS), config["jobs"]["runs_per_job"])
 
 
 def point_directories():
@@ -134,22 +136,19 @@ def per_crack_depth(pattern, chunk=None):
     return paths if chunk is None else paths[chunk.start:chunk.stop]
 
 
-def crack_depth_runs(chunk=None):
-    """(input torque [N·m], speed [rpm], specimen) of each run of a crack depth, as per_crack_depth orders them;
-    a profile point's runs add the point (gearlib.dynamics.profile_points.ProfilePoint.to_dict), their speed
-    its n(0). Only the runs of ``chunk`` (a range of :data:`JOB_CHUNKS`), if given."""
-    runs = ([(T, n, s) for T, n in POINTS for s in SPECIMENS]
-            + [(T, point.speed_rpm, s, point.to_dict()) for T, point in PROFILE_POINTS for s in SPECIMENS])
-    return runs if chunk is None else runs[chunk.start:chunk.stop]
+def crack_depth_runs(chunk):
+    """The runs of ``chunk`` (a range of :data:`JOB_CHUNKS`) of a crack depth (gearlib.data.jobs.depth_runs), in
+    the order of per_crack_depth's paths: (input torque [N·m], speed [rpm], specimen), a profile point's with
+    the point (gearlib.dynamics.profile_points.ProfilePoint.to_dict) and its n(0) as the speed."""
+    return DEPTH_RUNS[chunk.start:chunk.stop]
 
 
-def baseline_records(variant, chunk=None):
-    """The baseline records a simulate job of ``variant`` (of the runs of ``chunk``, if given) reads, in the order
-    of its runs (none when the variant's baseline.enabled is false)."""
-    if not VARIANT_CONFIGS[variant]["baseline"]["enabled"]:
-        return []
-    return [p.replace("{variant}", variant) for p in per_crack_depth(
-        "data/features/{variant}/baseline/{point}/specimen_{specimen}.parquet", chunk)]
+def job_manifest(root, job):
+    """The manifest of simulate job ``job`` under ``root`` (``{variant}/crack_depth_mm~{crack_depth_mm}``,
+    ``{variant}/fault~{case}`` or ``{variant}/baseline``): the list of its files (gearlib.data.jobs.write_manifest).
+    Later jobs take it as their input in place of the files it lists, so that Snakemake matches one
+    input per job, not one per run file, against the rules' outputs."""
+    return f"data/features/{root}/job{job}.json"
 
 
 def run_files(root, chunk):
@@ -162,8 +161,25 @@ def run_files(root, chunk):
             "records": per_crack_depth(f"{features}_records.parquet", chunk)}
 
 
-def chunk_baselines(chunk):
-    """The input function of a simulate job's baseline records (:func:`baseline_records` of its runs)."""
+def baseline_records(variant, chunk):
+    """The baseline records a simulate job of ``variant`` reads for the runs of ``chunk``, in the order of its runs
+    (none when the variant's baseline.enabled is false)."""
+    if not VARIANT_CONFIGS[variant]["baseline"]["enabled"]:
+        return []
+    return [p.replace("{variant}", variant) for p in per_crack_depth(
+        "data/features/{variant}/baseline/{point}/specimen_{specimen}.parquet", chunk)]
+
+
+def chunk_baselines(job):
+    """The input function of a simulate job's baseline records: the manifest of the variant's baseline job of
+    the same runs (gearlib.data.jobs.listed_files checks it lists baseline_records), none when
+    baseline.enabled is false."""
+    return lambda wildcards: ([job_manifest(f"{wildcards.variant}/baseline", job)]
+                              if VARIANT_CONFIGS[wildcards.variant]["baseline"]["enabled"] else [])
+
+
+def chunk_baseline_records(chunk):
+    """The params function of a simulate job's baseline records (:func:`baseline_records` of its runs)."""
     return lambda wildcards: baseline_records(wildcards.variant, chunk)
 
 
@@ -176,6 +192,15 @@ def every_run(pattern):
     faulted = [f"fault~{case}/{point}" for case in FAULT_CASES for point in point_directories()]
     return expand(pattern, variant=config["variants"], point=[*paramspace.instance_patterns, *profiled, *faulted],
                   specimen=SPECIMENS)
+
+
+def every_job_manifest():
+    """The manifest of every simulate job of every variant (job_manifest): each crack depth's jobs (its
+    constant points, then its profile points), then each tooth fault's; together they list every run."""
+    depths = sorted(float(v) for v in config["grid"]["crack_depth_mm"])
+    roots = [f"crack_depth_mm~{q}" for q in depths] + [f"fault~{case}" for case in FAULT_CASES]
+    return [job_manifest(f"{variant}/{root}", job) for variant in config["variants"] for root in roots
+            for job in range(len(JOB_CHUNKS))]
 
 
 def physics_config(config):

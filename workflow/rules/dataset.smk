@@ -7,13 +7,14 @@ from gearlib.ml.speed_shift import COLUMNS as SPEED_SHIFT_TABLES
 
 rule dataset:
     input:
-        features=every_run("data/features/{variant}/{point}/specimen_{specimen}.parquet"),
-        windows=every_run("data/features/{variant}/{point}/specimen_{specimen}_windows.parquet"),
-        records=every_run("data/features/{variant}/{point}/specimen_{specimen}_records.parquet"),
+        manifests=every_job_manifest(),  # the simulate jobs' lists of their runs' files, one input per job
     output:
         dataset_table_outputs(),
     params:
         config=dataset_config(config),
+        features=every_run("data/features/{variant}/{point}/specimen_{specimen}.parquet"),
+        windows=every_run("data/features/{variant}/{point}/specimen_{specimen}_windows.parquet"),
+        records=every_run("data/features/{variant}/{point}/specimen_{specimen}_records.parquet"),
     log:
         "data/logs/dataset.log",
     benchmark:

@@ -3,7 +3,8 @@
 # simulate_<j> (a crack depth's), simulate_fault_<j> (a fault case's), baseline_<j> (a variant's baseline records),
 # j = 0, 1, ... A job integrates its runs on its threads (gearlib.dynamics.variation.simulate_runs), then makes each
 # one's windows, sensor noise and condition indicators on them too (gearlib.data.jobs.write_runs). One signals,
-# features, windows and records file per run; the files do not depend on the cut.
+# features, windows and records file per run; the files do not depend on the cut. Last, the job's manifest
+# (job_manifest, common.smk) lists them: the jobs that read a job's files take its manifest as their input.
 
 
 for job, chunk in enumerate(JOB_CHUNKS):
@@ -14,14 +15,16 @@ for job, chunk in enumerate(JOB_CHUNKS):
             f"simulate_{job}"
         input:
             stiffness=lambda wildcards: stiffness_table(VARIANT_CONFIGS[wildcards.variant], wildcards.crack_depth_mm),
-            baselines=chunk_baselines(chunk),
+            baselines=chunk_baselines(job),
         output:
             **run_files("{variant}/crack_depth_mm~{crack_depth_mm}", chunk),
+            manifest=job_manifest("{variant}/crack_depth_mm~{crack_depth_mm}", job),
         params:
             runs=crack_depth_runs(chunk),
             simulation=lambda wildcards: simulation_config(VARIANT_CONFIGS[wildcards.variant]),
             features=lambda wildcards: features_config(VARIANT_CONFIGS[wildcards.variant]),
             baseline=lambda wildcards: VARIANT_CONFIGS[wildcards.variant]["baseline"],
+            baseline_records=chunk_baseline_records(chunk),
             crack_depth_mm=lambda wildcards: float(wildcards.crack_depth_mm),
             fault=None,
         threads: 2
@@ -42,14 +45,16 @@ for job, chunk in enumerate(JOB_CHUNKS):
             f"simulate_fault_{job}"
         input:
             stiffness="data/stiffness/faults/{case}.parquet",
-            baselines=chunk_baselines(chunk),
+            baselines=chunk_baselines(job),
         output:
             **run_files("{variant}/fault~{case}", chunk),
+            manifest=job_manifest("{variant}/fault~{case}", job),
         params:
             runs=crack_depth_runs(chunk),
             simulation=lambda wildcards: simulation_config(VARIANT_CONFIGS[wildcards.variant]),
             features=lambda wildcards: features_config(VARIANT_CONFIGS[wildcards.variant]),
             baseline=lambda wildcards: VARIANT_CONFIGS[wildcards.variant]["baseline"],
+            baseline_records=chunk_baseline_records(chunk),
             crack_depth_mm=0.0,
             fault=lambda wildcards: FAULT_CASES[wildcards.case].to_dict(),
         threads: 2
@@ -75,6 +80,7 @@ for job, chunk in enumerate(JOB_CHUNKS):
         output:
             signals=per_crack_depth("data/signals/{variant}/baseline/{point}/specimen_{specimen}.parquet", chunk),
             records=per_crack_depth("data/features/{variant}/baseline/{point}/specimen_{specimen}.parquet", chunk),
+            manifest=job_manifest("{variant}/baseline", job),
         params:
             runs=crack_depth_runs(chunk),
             simulation=lambda wildcards: simulation_config(VARIANT_CONFIGS[wildcards.variant]),

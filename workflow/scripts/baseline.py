@@ -5,7 +5,7 @@ import time
 
 sys.stderr = open(snakemake.log[0], "w", buffering=1)
 
-from gearlib.data.jobs import write_baselines
+from gearlib.data.jobs import write_baselines, write_manifest
 from gearlib.physics.stiffness_table import stiffness_table_from_config
 
 start = time.perf_counter()
@@ -15,3 +15,4 @@ out = snakemake.output
 for rid, rows in write_baselines(params.simulation, params.features, table, params.runs, out.signals, out.records,
                                  snakemake.threads):
     print(f"baseline {rid}: {rows} record rows, {time.perf_counter() - start:.2f} s into the job", file=sys.stderr)
+write_manifest(out.manifest, {"signals": out.signals, "records": out.records})
