@@ -62,6 +62,14 @@ class Grid:
     cases: int
 
 
+def _mix(runs: Sequence[tuple], chunk: range) -> tuple[int, int]:
+    """(runs at constant speed, runs at a profile point) of a job's ``chunk`` of ``runs``
+    (:func:`~gearlib.data.jobs.depth_runs`: a profile point's run carries the point as a fourth item)."""
+    of = runs[chunk.start:chunk.stop]
+    profiled = sum(len(r) == 4 for r in of)
+    return len(of) - profiled, profiled
+
+
 def grid_of(config: dict[str, Any], variants_dir: str | Path | None = None) -> Grid:
     """The :class:`Grid` of ``config``: per variant, a crack depth's and a fault case's runs
     (:func:`~gearlib.data.jobs.depth_runs`) cut into jobs of ``jobs.runs_per_job``, and the variant's baseline
@@ -69,8 +77,7 @@ def grid_of(config: dict[str, Any], variants_dir: str | Path | None = None) -> G
     ``variants_dir``, by default the project's ``config/variants``)."""
     runs = depth_runs(config)
     chunks = job_chunks(len(runs), config["jobs"]["runs_per_job"])
-    per_chunk = [(sum(len(r) == 3 for r in runs[c.start:c.stop]), sum(len(r) == 4 for r in runs[c.start:c.stop]))
-                 for c in chunks]
+    per_chunk = [_mix(runs, c) for c in chunks]
     depths, cases = len(config["grid"]["crack_depth_mm"]), len(fault_cases(config))
     jobs, total = [], 0
     for name in config["variants"]:
@@ -105,10 +112,8 @@ def simulate_fit(runs: Sequence[tuple[Path, dict[str, Any]]]) -> dict[str, float
             m = _SIMULATE.fullmatch(path.relative_to(benchmarks).as_posix())
             if not m:
                 continue
-            chunk = chunks[int(m["job"] or m["bjob"])]
-            of = of_depth[chunk.start:chunk.stop]
             b = _bench(path)
-            rows.append((1.0, sum(len(r) == 3 for r in of), sum(len(r) == 4 for r in of)))
+            rows.append((1.0, *_mix(of_depth, chunks[int(m["job"] or m["bjob"])])))
             walls.append(float(b["s"]))
             rss.append(float(b["max_rss"]))
     a, t = np.array(rows).reshape(-1, 3), np.array(walls)
@@ -188,10 +193,9 @@ def grid_cost(measured_dir: str | Path, measured_config: str | Path, target_conf
         fitted.append((bench_r, reference_cfg))
         ref = (_scaled_jobs(bench_r), grid_of(reference_cfg).runs)
     fit = simulate_fit(fitted)
-    jobs = {}
+    jobs, runs = {}, (ref[1] if ref is not None else grid_m.runs, grid_m.runs, grid_t.runs)
     for name, (stage, wall, rss) in _scaled_jobs(bench_m).items():
         of_ref = ref[0].get(name) if ref is not None else None
-        runs = (ref[1] if ref is not None else grid_m.runs, grid_m.runs, grid_t.runs)
         k_t, wall_t = _project(wall, of_ref[1] if of_ref else None, runs)
         k_m, rss_t = _project(rss, of_ref[2] if of_ref else None, runs)
         jobs[name] = {"stage": stage, "time_exponent": k_t, "rss_exponent": k_m, "wall_s": wall,
