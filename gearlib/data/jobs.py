@@ -31,15 +31,23 @@ from gearlib.sensors.path import sensor_config
 from gearlib.signals.windows import profile_record_s, record_spans_s
 
 
+def grid_points(config: dict[str, Any]) -> tuple[list[tuple[float, float]], list[tuple[float, ProfilePoint]]]:
+    """The operating points of the grid: (input torque T_p [N·m], speed [rpm]) of each, torque-major, and
+    (T_p, point) of each profile point (:func:`~gearlib.dynamics.profile_points.profile_points`, each checked) at
+    every torque of ``grid.profile_torques_Nm``: the order of a crack depth's runs and files."""
+    grid = config["grid"]
+    points = [(float(T), float(n)) for T in sorted(grid["input_torque_Nm"]) for n in sorted(grid["speed_rpm"])]
+    profiled = [(float(T), point) for point in profile_points(config) for T in sorted(grid.get("profile_torques_Nm") or [])]
+    return points, profiled
+
+
 def depth_runs(config: dict[str, Any]) -> list[tuple]:
     """The runs of one variant and crack depth (or tooth fault case, or a variant's baseline records), which share
     one stiffness table, in the order of their files: (input torque T_p [N·m], speed [rpm], specimen) of every
     operating point of the grid (torque-major) and specimen, then (T_p, n(0) [rpm], specimen,
     :meth:`~gearlib.dynamics.profile_points.ProfilePoint.to_dict`) of every profile point at every torque of
     ``grid.profile_torques_Nm`` and specimen. The simulate jobs are cuts of this list (:func:`job_chunks`)."""
-    grid, specimens = config["grid"], range(config["specimens"]["count"])
-    points = [(float(T), float(n)) for T in sorted(grid["input_torque_Nm"]) for n in sorted(grid["speed_rpm"])]
-    profiled = [(float(T), point) for point in profile_points(config) for T in sorted(grid.get("profile_torques_Nm") or [])]
+    (points, profiled), specimens = grid_points(config), range(config["specimens"]["count"])
     return ([(T, n, s) for T, n in points for s in specimens]
             + [(T, point.speed_rpm, s, point.to_dict()) for T, point in profiled for s in specimens])
 

@@ -10,11 +10,10 @@ from gearlib.core.channels import DEFAULT_CHANNELS
 from gearlib.sensors.housing import check_resonances
 from gearlib.core.parameters import ParameterError
 from gearlib.core.variants import variant_config
-from gearlib.data.jobs import depth_runs, job_chunks
+from gearlib.data.jobs import depth_runs, grid_points, job_chunks
 from gearlib.ml.parts import part_names
 from gearlib.sensors.path import sensor_config
 from gearlib.physics.faults import fault_cases
-from gearlib.dynamics.profile_points import profile_points
 from gearlib.physics.stiffness_table import crack_model_config, crack_model_name
 from gearlib.data.schema import TABLE_PATHS
 
@@ -106,12 +105,10 @@ SPECIMENS = list(range(config["specimens"]["count"]))
 
 
 # The runs of one variant and crack depth (or tooth fault case), which share its stiffness table: every operating
-# point (torque, speed) and specimen: (input torque, speed) of each point, in the grid's order.
-POINTS = list(dict.fromkeys((T, n) for _, T, n in grid_table(config).itertuples(index=False)))
-# The profile points of grid.profiles (gearlib.dynamics.profile_points; each checked here, before any job), each at
-# every torque of grid.profile_torques_Nm: (input torque, point), after the constant points.
-PROFILE_POINTS = [(float(T), point) for point in profile_points(config)
-                  for T in sorted(config["grid"].get("profile_torques_Nm") or [])]
+# point (torque, speed) and specimen, then the profile points of grid.profiles (each checked here, before any job)
+# at every torque of grid.profile_torques_Nm: (input torque, speed) and (input torque, point), in the grid's
+# order (gearlib.data.jobs.grid_points, the order of depth_runs too).
+POINTS, PROFILE_POINTS = grid_points(config)
 # Those runs (gearlib.data.jobs.depth_runs) cut into simulate jobs of at most jobs.runs_per_job
 # (gearlib.data.jobs.job_chunks), so that a job's work outweighs its start-up (Python, imports, numba's cache) and
 # the number of jobs grows with the grid: each job's runs as a range of indices into DEPTH_RUNS. A variant's
